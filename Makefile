@@ -1,0 +1,97 @@
+# bpsim - beam-pendulum-cable transient simulator.  Plain GNU make; see README.md.
+#
+#   make run      deps + build + run cases/paper.ini into out/paper/ (CSV, JSON, PNG)
+#   make check    deps + build + every test
+#   make deps     apt-get install the Debian packages that are missing (silent otherwise)
+#   make sanitize ASan+UBSan build of everything, then the test suite
+#   make bench    benchmarks (ratios measured in one run)
+
+CC      ?= gcc
+BUILD   ?= build
+OPT     ?= -O2 -g
+
+# -- warnings, grouped ------------------------------------------------------
+WARN_BASE  = -Wall -Wextra -Werror
+WARN_EXTRA = -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes \
+             -Wformat=2 -Wundef -Wvla
+WARN       = $(WARN_BASE) $(WARN_EXTRA)
+
+CPPFLAGS += -Iinclude -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
+CFLAGS   += -std=c11 $(OPT) $(WARN) $(XCFLAGS)
+LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
+            -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
+            -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
+            -lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint \
+            -llapacke -lopenblas -linih -lcjson -lm
+
+# -- Debian packages the build, the tests and the plots need ----------------
+DEB_PKGS = libsundials-dev libsuitesparse-dev liblapacke-dev libopenblas-dev \
+           libinih-dev libcjson-dev gnuplot-nox
+
+# -- sources ------------------------------------------------------------------
+LIB_SRC   = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_OBJ   = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+LIB       = $(BUILD)/libbpsim.a
+BIN       = $(BUILD)/bpsim
+SUP_SRC   = $(wildcard tests/support/*.c)
+SUP_OBJ   = $(SUP_SRC:tests/support/%.c=$(BUILD)/obj/support/%.o)
+TEST_SRC  = $(wildcard tests/test_*.c)
+TEST_BIN  = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TEST_SH   = $(wildcard tests/test_*.sh)
+HDRS      = $(wildcard include/bpsim/*.h) $(wildcard tests/support/*.h)
+
+.PHONY: all deps run check test sanitize bench clean plots
+all: $(BIN) $(TEST_BIN)
+
+deps:
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "bpsim: installing missing Debian packages:$$missing"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+
+$(BUILD)/obj/%.o: src/%.c $(HDRS) | $(BUILD)/obj
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILD)/obj/support/%.o: tests/support/%.c $(HDRS) | $(BUILD)/obj/support
+	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) -c $< -o $@
+$(LIB): $(LIB_OBJ)
+	$(AR) rcs $@ $^
+$(BIN): src/main.c $(LIB) $(HDRS)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDLIBS) -o $@
+$(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) $(HDRS) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $< $(SUP_OBJ) $(LIB) $(LDLIBS) -o $@
+$(BUILD)/obj $(BUILD)/obj/support $(BUILD)/tests:
+	mkdir -p $@
+
+run: deps
+	$(MAKE) --no-print-directory $(BIN)
+	$(BIN) run cases/paper.ini -o out/paper
+	$(BIN) run cases/lone-beam.ini -o out/lone-beam
+	$(BIN) modes cases/modes-fig2.ini -o out/modes-fig2
+	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 50 --modes 3 -o out/modes-fig3-mu50
+	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 5 --modes 3 -o out/modes-fig3-mu5
+	sh scripts/plot-all.sh out
+
+check: deps
+	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory test
+
+test: $(BIN) $(TEST_BIN)
+	@fail=0; for t in $(TEST_BIN); do \
+	  echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; \
+	done; \
+	for s in $(TEST_SH); do \
+	  echo "== $$s"; BPSIM=$(BIN) sh $$s || { echo "FAILED: $$s"; fail=1; }; \
+	done; \
+	if [ $$fail -ne 0 ]; then echo "bpsim: some tests FAILED"; exit 1; fi; \
+	echo "bpsim: all tests passed"
+
+sanitize: deps
+	$(MAKE) --no-print-directory BUILD=build-san OPT="-O1 -g" \
+	  XCFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+	  LDFLAGS="-fsanitize=address,undefined" test
+
+clean:
+	rm -rf build build-san out

@@ -1,0 +1,99 @@
+/* case.h - the bpsim case model: every input parameter, its defaults, the INI parser
+ * (libinih), `--set section.key=value` overrides and the validation that turns a case file
+ * into a consistent, fully specified problem.  All quantities are SI.  The key names are
+ * the public interface (DESIGN.md §1, README "Case-file reference"). */
+#ifndef BPSIM_CASE_H
+#define BPSIM_CASE_H
+
+#include <stdio.h>
+
+#define BP_MAX_LIST 64   /* longest list value (snapshots, stations) */
+#define BP_MAX_SET 256   /* most --set overrides on one command line  */
+
+typedef enum { BP_MODEL_LINEAR, BP_MODEL_CABLE, BP_MODEL_AXIAL, BP_MODEL_DELAYED,
+               BP_MODEL_COUPLED } bp_model_type;
+typedef enum { BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_EXACT } bp_method;
+typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
+typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
+typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
+
+typedef struct {
+    /* [beam] */
+    double EI_Nm2, length_m, mass_per_length_kg_m;
+    double kappa_o, mu_r;            /* nondimensional alternative (modes only) */
+    double damping_ratio;            /* modal damping of the flexural modes, - */
+    int nondimensional;              /* 1 when kappa_o/mu_r replace the physical set */
+    /* [pendulum] */
+    double mass_kg, cable_length_m, g_m_s2;
+    int enabled;
+    /* [cable] */
+    double EA_N, cable_density_kg_m3, area_m2, cable_damping_ratio;
+    int cable_modes, paper_projection, segments;
+    bp_cable_model cable_model;
+    /* [axial] */
+    double axial_E_Pa, axial_density_kg_m3, axial_damping_ratio;
+    int axial_modes;
+    int n_stations;
+    double stations_m[BP_MAX_LIST];
+    /* [base] */
+    double amplitude_m, frequency_hz, decay_1_s, duration_s;
+    bp_initial_state initial_state;
+    /* [model] */
+    bp_model_type type;
+    int flex_modes, paper_nb, axial_on;
+    double swing_amplitude_rad, delay_s;
+    /* [solver] */
+    bp_method method;
+    bp_linsolver linear_solver;
+    double rtol, atol, t_end_s, max_step_s;
+    long max_steps;
+    /* [output] */
+    double dt_s;
+    int n_snapshots;
+    double snapshots_s[BP_MAX_LIST];
+    int shape_points;
+    /* bookkeeping */
+    char name[256];                  /* case name: file basename without .ini */
+    char path[1024];
+} bp_case;
+
+/* A parse/validation error: where and why.  `line` is 0 for command-line overrides and
+ * for consistency errors that involve several keys. */
+typedef struct {
+    char file[1024];
+    int line;
+    char key[128];
+    char value[256];
+    char message[512];
+} bp_case_error;
+
+/* Fill `c` with the defaults of every optional key (required keys are NaN/unset). */
+void bp_case_defaults(bp_case *c);
+
+/* Parse the INI file `path`, then apply the `n_set` overrides "section.key=value" in
+ * order, then validate.  `modes_only` relaxes the requirements to what `bpsim modes`
+ * needs (kappa_o/mu_r may replace the physical beam and pendulum properties).
+ * Returns 0 on success, otherwise 2 with `err` filled in. */
+int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
+                 bp_case *c, bp_case_error *err);
+
+/* Apply one "section.key=value" override to an already-loaded case (no validation). */
+int bp_case_set(bp_case *c, const char *assignment, bp_case_error *err);
+
+/* Check ranges and consistency of a case (also derives nondimensional groups). */
+int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err);
+
+/* Print the error in the one documented format: "file:line: key = value: message". */
+void bp_case_error_print(const bp_case_error *err, FILE *out);
+
+/* Nondimensional groups of DESIGN.md §1 (Eq. 4). */
+double bp_case_omega_o(const bp_case *c);   /* sqrt(g/lc), rad/s */
+double bp_case_kappa_o(const bp_case *c);
+double bp_case_mu_r(const bp_case *c);
+
+/* Names for the enums (for summaries and error messages). */
+const char *bp_model_name(bp_model_type t);
+const char *bp_method_name(bp_method m);
+const char *bp_linsolver_name(bp_linsolver l);
+
+#endif
