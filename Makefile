@@ -16,7 +16,7 @@ WARN_EXTRA = -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes \
              -Wformat=2 -Wundef -Wvla
 WARN       = $(WARN_BASE) $(WARN_EXTRA)
 
-CPPFLAGS += -Iinclude -I/usr/include/suitesparse -D_POSIX_C_SOURCE=200809L
+CPPFLAGS += -Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE
 CFLAGS   += -std=c11 $(OPT) $(WARN) $(XCFLAGS)
 LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
             -lsundials_sunmatrixdense -lsundials_sunlinsoldense \

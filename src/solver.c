@@ -1,0 +1,296 @@
+/* solver.c - CVODE driver shared by every model (solver.h).
+ *
+ * Follows the SUNDIALS examples' sequence: context -> vector -> CVodeCreate/Init ->
+ * tolerances -> matrix + linear solver (or fixed-point nonlinear solver for Adams) ->
+ * Jacobian -> loop -> statistics -> free, with every call checked by check_flag().
+ * The model writes its Jacobian once per slot of its bp_jacpattern; jac_adapter scatters
+ * the slots into a SUNDenseMatrix or into the CSC arrays of a SUNSparseMatrix for KLU
+ * (AMD ordering, whole pattern rewritten on every call, DESIGN.md §8). */
+#include "bpsim/solver.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+struct bp_solver {
+    SUNContext ctx;
+    void *cvode;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    SUNNonlinearSolver NLS;
+    bp_ode ode;
+    double *slot_vals;
+    int use_klu, adams;
+    bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
+};
+
+static int check_flag(int flag, const char *call, char *err, size_t errlen)
+{
+    if (flag >= 0)
+        return 0;
+    if (err)
+        snprintf(err, errlen, "%s failed: %s", call, CVodeGetReturnFlagName(flag));
+    return flag;
+}
+
+static int check_ptr(const void *p, const char *call, char *err, size_t errlen)
+{
+    if (p)
+        return 0;
+    if (err)
+        snprintf(err, errlen, "%s returned NULL (out of memory?)", call);
+    return -1;
+}
+
+/* Keep CVODE's own messages off stderr: bpsim reports failures itself, with a hint. */
+static void quiet_errors(int code, const char *module, const char *function, char *msg,
+                         void *user)
+{
+    (void)code; (void)module; (void)function; (void)msg; (void)user;
+}
+
+static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user)
+{
+    bp_solver *s = user;
+    return s->ode.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s->ode.user);
+}
+
+static int jac_adapter(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
+                       N_Vector t1, N_Vector t2, N_Vector t3)
+{
+    (void)fy; (void)t1; (void)t2; (void)t3;
+    bp_solver *s = user;
+    const bp_jacpattern *p = s->ode.pattern;
+    int rc = s->ode.jac(t, N_VGetArrayPointer(y), s->slot_vals, s->ode.user);
+    if (rc)
+        return rc;
+    if (s->use_klu) {
+        sunindextype *cp = SUNSparseMatrix_IndexPointers(J);
+        sunindextype *ri = SUNSparseMatrix_IndexValues(J);
+        for (int c = 0; c <= p->n; ++c) cp[c] = (sunindextype)p->colptr[c];
+        for (int k = 0; k < p->nnz; ++k) ri[k] = (sunindextype)p->rowind[k];
+        bp_jacpattern_to_csc(p, s->slot_vals, SUNSparseMatrix_Data(J));
+    } else {
+        bp_jacpattern_to_dense(p, s->slot_vals, SUNDenseMatrix_Data(J), p->n);
+    }
+    return 0;
+}
+
+bp_solver_opts bp_solver_opts_from_case(const bp_case *c)
+{
+    bp_solver_opts o = {.method = c->method, .linear_solver = c->linear_solver,
+                        .rtol = c->rtol, .atol = c->atol, .max_steps = c->max_steps,
+                        .max_step_s = c->max_step_s};
+    return o;
+}
+
+int bp_solver_create(const bp_ode *ode, const bp_solver_opts *o, double t0, const double *y0,
+                     bp_solver **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    bp_solver *s = calloc(1, sizeof *s);
+    if (check_ptr(s, "calloc", err, errlen))
+        return -1;
+    s->ode = *ode;
+    s->adams = (o->method == BP_METHOD_ADAMS);
+    int n = ode->n, rc = 0;
+    if (!s->adams && (!ode->jac || !ode->pattern)) {
+        snprintf(err, errlen, "BDF needs the model's Jacobian");
+        free(s);
+        return -1;
+    }
+    if (SUNContext_Create(NULL, &s->ctx) != 0) {
+        snprintf(err, errlen, "SUNContext_Create failed");
+        free(s);
+        return -1;
+    }
+    s->y = N_VNew_Serial(n, s->ctx);
+    if ((rc = check_ptr(s->y, "N_VNew_Serial", err, errlen)))
+        goto fail;
+    memcpy(N_VGetArrayPointer(s->y), y0, (size_t)n * sizeof(double));
+    s->cvode = CVodeCreate(s->adams ? CV_ADAMS : CV_BDF, s->ctx);
+    if ((rc = check_ptr(s->cvode, "CVodeCreate", err, errlen)))
+        goto fail;
+    if ((rc = check_flag(CVodeSetErrHandlerFn(s->cvode, quiet_errors, NULL),
+                         "CVodeSetErrHandlerFn", err, errlen)))
+        goto fail;
+    if ((rc = check_flag(CVodeInit(s->cvode, rhs_adapter, t0, s->y), "CVodeInit", err,
+                         errlen)))
+        goto fail;
+    if ((rc = check_flag(CVodeSetUserData(s->cvode, s), "CVodeSetUserData", err, errlen)))
+        goto fail;
+    if ((rc = check_flag(CVodeSStolerances(s->cvode, o->rtol, o->atol), "CVodeSStolerances",
+                         err, errlen)))
+        goto fail;
+    if ((rc = check_flag(CVodeSetMaxNumSteps(s->cvode, o->max_steps), "CVodeSetMaxNumSteps",
+                         err, errlen)))
+        goto fail;
+    if (o->max_step_s > 0 &&
+        (rc = check_flag(CVodeSetMaxStep(s->cvode, o->max_step_s), "CVodeSetMaxStep", err,
+                         errlen)))
+        goto fail;
+    if (s->adams) {
+        s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
+        if ((rc = check_ptr(s->NLS, "SUNNonlinSol_FixedPoint", err, errlen)))
+            goto fail;
+        if ((rc = check_flag(CVodeSetNonlinearSolver(s->cvode, s->NLS),
+                             "CVodeSetNonlinearSolver", err, errlen)))
+            goto fail;
+        s->acc.linear_solver = "none";
+    } else {
+        const bp_jacpattern *p = ode->pattern;
+        s->use_klu = o->linear_solver == BP_LS_KLU ||
+                     (o->linear_solver == BP_LS_AUTO && n > BP_AUTO_DENSE_MAX);
+        s->slot_vals = calloc((size_t)p->nslots, sizeof(double));
+        if ((rc = check_ptr(s->slot_vals, "calloc", err, errlen)))
+            goto fail;
+        if (s->use_klu) {
+            s->A = SUNSparseMatrix(n, n, p->nnz, CSC_MAT, s->ctx);
+            if ((rc = check_ptr(s->A, "SUNSparseMatrix", err, errlen)))
+                goto fail;
+            s->LS = SUNLinSol_KLU(s->y, s->A, s->ctx);
+            if ((rc = check_ptr(s->LS, "SUNLinSol_KLU", err, errlen)))
+                goto fail;
+            if (SUNLinSol_KLUSetOrdering(s->LS, 0) != 0) {   /* AMD */
+                snprintf(err, errlen, "SUNLinSol_KLUSetOrdering failed");
+                rc = -1;
+                goto fail;
+            }
+            s->acc.linear_solver = "klu";
+        } else {
+            s->A = SUNDenseMatrix(n, n, s->ctx);
+            if ((rc = check_ptr(s->A, "SUNDenseMatrix", err, errlen)))
+                goto fail;
+            s->LS = SUNLinSol_Dense(s->y, s->A, s->ctx);
+            if ((rc = check_ptr(s->LS, "SUNLinSol_Dense", err, errlen)))
+                goto fail;
+            s->acc.linear_solver = "dense";
+        }
+        if ((rc = check_flag(CVodeSetLinearSolver(s->cvode, s->LS, s->A),
+                             "CVodeSetLinearSolver", err, errlen)))
+            goto fail;
+        if ((rc = check_flag(CVodeSetJacFn(s->cvode, jac_adapter), "CVodeSetJacFn", err,
+                             errlen)))
+            goto fail;
+    }
+    *out = s;
+    return 0;
+fail:
+    bp_solver_free(s);
+    return rc ? rc : -1;
+}
+
+/* Add the counters of the current CVODE segment to `st`. */
+static void segment_stats(const bp_solver *s, bp_solver_stats *st)
+{
+    long v;
+    if (CVodeGetNumSteps(s->cvode, &v) == CV_SUCCESS) st->steps += v;
+    if (CVodeGetNumRhsEvals(s->cvode, &v) == CV_SUCCESS) st->rhs_evals += v;
+    if (CVodeGetNumErrTestFails(s->cvode, &v) == CV_SUCCESS) st->err_test_fails += v;
+    if (CVodeGetNumNonlinSolvIters(s->cvode, &v) == CV_SUCCESS) st->nonlin_iters += v;
+    if (CVodeGetNumNonlinSolvConvFails(s->cvode, &v) == CV_SUCCESS) st->nonlin_conv_fails += v;
+    if (!s->adams) {
+        if (CVodeGetNumJacEvals(s->cvode, &v) == CV_SUCCESS) st->jac_evals += v;
+        if (CVodeGetNumLinSolvSetups(s->cvode, &v) == CV_SUCCESS) st->lin_setups += v;
+        if (CVodeGetNumLinRhsEvals(s->cvode, &v) == CV_SUCCESS) st->rhs_evals += v;
+    }
+    double h;
+    if (CVodeGetLastStep(s->cvode, &h) == CV_SUCCESS) st->last_step_s = h;
+}
+
+int bp_solver_reinit(bp_solver *s, double t0, const double *y0)
+{
+    segment_stats(s, &s->acc);
+    s->acc.reinits++;
+    memcpy(N_VGetArrayPointer(s->y), y0, (size_t)s->ode.n * sizeof(double));
+    return CVodeReInit(s->cvode, t0, s->y);
+}
+
+int bp_solver_set_stop(bp_solver *s, double tstop)
+{
+    return CVodeSetStopTime(s->cvode, tstop);
+}
+
+static const char *failure_hint(int flag)
+{
+    switch (flag) {
+    case CV_TOO_MUCH_WORK:
+        return "raise solver.max_steps, add modal damping (beam.damping_ratio), or use "
+               "fewer modes";
+    case CV_TOO_MUCH_ACC:
+        return "the tolerances are below what double precision allows: raise solver.rtol "
+               "or solver.atol";
+    case CV_ERR_FAILURE:
+    case CV_CONV_FAILURE:
+        return "the solution may be unbounded or the step size collapsed: check the case "
+               "parameters, try solver.method = bdf, or loosen solver.rtol";
+    case CV_RHSFUNC_FAIL:
+    case CV_UNREC_RHSFUNC_ERR:
+    case CV_FIRST_RHSFUNC_ERR:
+    case CV_REPTD_RHSFUNC_ERR:
+        return "the model's right-hand side failed (a non-finite value?): check the case "
+               "parameters";
+    default:
+        return "check the case parameters and the solver settings";
+    }
+}
+
+int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached, double *y,
+                      char *err, size_t errlen)
+{
+    realtype t = 0.0;
+    int flag = CVode(s->cvode, tout, s->y, &t, one_step ? CV_ONE_STEP : CV_NORMAL);
+    *t_reached = t;
+    if (flag < 0) {
+        double tcur = t;
+        CVodeGetCurrentTime(s->cvode, &tcur);
+        if (err)
+            snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
+                     "hint: %s", CVodeGetReturnFlagName(flag), tcur, tout,
+                     failure_hint(flag));
+        return flag;
+    }
+    memcpy(y, N_VGetArrayPointer(s->y), (size_t)s->ode.n * sizeof(double));
+    return 0;
+}
+
+int bp_solver_dky(bp_solver *s, double t, int k, double *out)
+{
+    N_Vector v = N_VMake_Serial(s->ode.n, out, s->ctx);
+    if (!v)
+        return -1;
+    int flag = CVodeGetDky(s->cvode, t, k, v);
+    N_VDestroy(v);
+    return flag;
+}
+
+void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st)
+{
+    *st = s->acc;
+    segment_stats(s, st);
+}
+
+void bp_solver_free(bp_solver *s)
+{
+    if (!s)
+        return;
+    if (s->cvode) CVodeFree(&s->cvode);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->NLS) SUNNonlinSolFree(s->NLS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->y) N_VDestroy(s->y);
+    if (s->ctx) SUNContext_Free(&s->ctx);
+    free(s->slot_vals);
+    free(s);
+}
