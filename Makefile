@@ -95,3 +95,4 @@ sanitize: deps
 
 clean:
 	rm -rf build build-san out
+.SECONDARY:

@@ -91,6 +91,16 @@ double bp_case_omega_o(const bp_case *c);   /* sqrt(g/lc), rad/s */
 double bp_case_kappa_o(const bp_case *c);
 double bp_case_mu_r(const bp_case *c);
 
+/* Every key with its meaning, unit, default and allowed range: plain text for
+ * `bpsim keys`, or a Markdown table (markdown = 1) for the README. */
+void bp_case_print_keys(FILE *out, int markdown);
+
+/* Call emit(section, key, value-as-text) for every key of the case (summary echo). */
+void bp_case_echo(const bp_case *c,
+                  void (*emit)(void *user, const char *section, const char *key,
+                               const char *value),
+                  void *user);
+
 /* Names for the enums (for summaries and error messages). */
 const char *bp_model_name(bp_model_type t);
 const char *bp_method_name(bp_method m);

@@ -1,0 +1,51 @@
+/* model.h - what every bpsim model provides to the shared run loop: its state layout, its
+ * ODE (RHS + analytic Jacobian on a fixed pattern), its history columns, the beam shape,
+ * its breakpoints (times where the RHS is discontinuous) and, for linear cases, the exact
+ * closed-form state. */
+#ifndef BPSIM_MODEL_H
+#define BPSIM_MODEL_H
+
+#include <stddef.h>
+
+#include "bpsim/case.h"
+#include "bpsim/flexmodes.h"
+#include "bpsim/jacpattern.h"
+#include "bpsim/layout.h"
+#include "bpsim/solver.h"
+
+#define BP_MAX_BREAKS 16
+
+typedef struct bp_model bp_model;
+struct bp_model {
+    const char *name;          /* "linear", ...                                     */
+    bp_layout layout;
+    bp_jacpattern pattern;
+    bp_ode ode;
+    double *y0;                /* initial state (layout.n)                          */
+    int ncols;
+    const char *const *cols;   /* history.csv header, every name with its unit      */
+    int n_breaks;
+    double breaks_s[BP_MAX_BREAKS];
+    const bp_flexmodes *flex;  /* flexural eigenset, when the model has one          */
+    /* one history row at (t, y) */
+    int (*output)(bp_model *m, double t, const double *y, double *row);
+    /* lateral beam displacement w(x, t) (m) at nx points, and the pendulum mass yp (m) */
+    int (*shape)(bp_model *m, double t, const double *y, int nx, const double *x_m,
+                 double *w_m, double *yp_m);
+    /* called when the integration reaches breakpoint k at t; may change y and the RHS */
+    int (*at_break)(bp_model *m, int k, double t, double *y);
+    /* exact state at t (NULL when there is no closed form) */
+    int (*exact_state)(bp_model *m, double t, double *y);
+    void (*destroy)(bp_model *m);
+    void *impl;
+};
+
+/* Build the model the case asks for.  Returns 0, 2 for a case that cannot be built
+ * (message in err), or -1 for no memory. */
+int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+void bp_model_free(bp_model *m);
+
+/* The linear beam-pendulum model (linear.c). */
+int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+
+#endif

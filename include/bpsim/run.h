@@ -1,0 +1,35 @@
+/* run.h - the shared run loop: integrate a model over the output grid with CVODE (or
+ * evaluate its exact closed form), stopping and re-initialising at every breakpoint, and
+ * write history.csv, snapshots.csv and summary.json atomically. */
+#ifndef BPSIM_RUN_H
+#define BPSIM_RUN_H
+
+#include <stddef.h>
+
+#include "bpsim/case.h"
+#include "bpsim/model.h"
+#include "bpsim/solver.h"
+#include "bpsim/table.h"
+
+typedef struct {
+    bp_table history;      /* model columns at every output.dt_s                    */
+    bp_table snapshots;    /* x_m, then w(x) at each output.snapshots_s             */
+    bp_solver_stats stats;
+    double wall_s;
+    int exact;             /* 1: evaluated by the closed form, no CVODE             */
+} bp_run_result;
+
+/* Run the model.  Returns 0, 3 on a solver failure (err: CVODE flag, time reached, hint),
+ * or -1 on no memory. */
+int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen);
+void bp_run_result_free(bp_run_result *r);
+
+/* Peak |value| of column `col` of the history and its time. */
+void bp_run_peak(const bp_table *t, int col, double *max_abs, double *t_at);
+
+/* Write history.csv, snapshots.csv (if any) and summary.json into dir, atomically.
+ * Returns 0 or -1 (err filled). */
+int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
+                 const char *dir, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,746 @@
+/* case.c - case files (libinih), --set overrides and validation (case.h).
+ *
+ * One table lists every key: its section, type, unit, default, allowed range and help.
+ * The parser, the override grammar, the validator, `bpsim keys` and the README's
+ * case-file reference all come from it, so a key cannot be documented in one place and
+ * behave differently in another.  Line numbers come from a counting reader passed to
+ * ini_parse_stream (Debian builds inih without INI_HANDLER_LINENO). */
+#include "bpsim/case.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+typedef enum { K_DOUBLE, K_INT, K_LONG, K_BOOL, K_ENUM, K_LIST } key_type;
+
+typedef struct {
+    const char *section, *key;
+    key_type type;
+    size_t offset;        /* field in bp_case                                     */
+    size_t count_offset;  /* K_LIST: the int holding the list length              */
+    double lo, hi;        /* allowed range                                        */
+    int lo_open, hi_open; /* 1: bound excluded                                    */
+    int allow_inf;        /* "inf" accepted (means "never" / "no limit")          */
+    const char *const *names; /* K_ENUM: value names, in enum order, NULL-ended    */
+    const char *unit, *help;
+} key_def;
+
+static const char *const model_names[] = {"linear", "cable", "axial", "delayed", "coupled",
+                                          NULL};
+static const char *const method_names[] = {"bdf", "adams", "exact", NULL};
+static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
+static const char *const init_names[] = {"comoving", "rest", NULL};
+static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
+static const char *const swing_names[] = {"prescribed", NULL};
+
+#define F(x) offsetof(bp_case, x)
+#define POS(lo, hi) lo, hi, 1, 0, 0
+#define RANGE(lo, hi) lo, hi, 0, 0, 0
+static const key_def keys[] = {
+    {"beam", "EI_Nm2", K_DOUBLE, F(EI_Nm2), 0, POS(0, 1e12), NULL, "N m^2",
+     "flexural stiffness EbIb"},
+    {"beam", "length_m", K_DOUBLE, F(length_m), 0, POS(0, 1e4), NULL, "m", "beam length lb"},
+    {"beam", "mass_per_length_kg_m", K_DOUBLE, F(mass_per_length_kg_m), 0, POS(0, 1e6), NULL,
+     "kg/m", "beam mass per unit length mb"},
+    {"beam", "kappa_o", K_DOUBLE, F(kappa_o), 0, RANGE(0.01, 100), NULL, "-",
+     "wave-number parameter lb (mb omega_o^2/EbIb)^(1/4); with the physical set given it "
+     "sets EI_Nm2, otherwise (with mu_r) it replaces it for `modes`"},
+    {"beam", "mu_r", K_DOUBLE, F(mu_r), 0, RANGE(1e-3, 1e9), NULL, "-",
+     "mass ratio mb lb/mp; with the physical set given it sets pendulum.mass_kg"},
+    {"beam", "damping_ratio", K_DOUBLE, F(damping_ratio), 0, 0, 1, 0, 1, 0, NULL, "-",
+     "modal damping ratio of every flexural mode (relative to the base)"},
+    {"pendulum", "mass_kg", K_DOUBLE, F(mass_kg), 0, POS(0, 1e9), NULL, "kg",
+     "pendulum mass mp"},
+    {"pendulum", "length_m", K_DOUBLE, F(cable_length_m), 0, POS(0, 1e4), NULL, "m",
+     "cable length lc (pendulum frequency omega_o = sqrt(g/lc))"},
+    {"pendulum", "g_m_s2", K_DOUBLE, F(g_m_s2), 0, POS(0, 1e3), NULL, "m/s^2",
+     "acceleration of gravity g"},
+    {"pendulum", "enabled", K_BOOL, F(enabled), 0, RANGE(0, 1), NULL, "-",
+     "false: the lone beam (paper Fig. 5)"},
+    {"cable", "EA_N", K_DOUBLE, F(EA_N), 0, POS(0, 1e12), NULL, "N",
+     "cable axial stiffness EcAc"},
+    {"cable", "density_kg_m3", K_DOUBLE, F(cable_density_kg_m3), 0, POS(0, 1e5), NULL,
+     "kg/m^3", "cable density rho_c"},
+    {"cable", "area_m2", K_DOUBLE, F(area_m2), 0, POS(0, 1.0), NULL, "m^2",
+     "cable cross-section Ac"},
+    {"cable", "modes", K_INT, F(cable_modes), 0, RANGE(1, 5000), NULL, "-",
+     "cable extensional modes kept"},
+    {"cable", "paper_projection", K_BOOL, F(paper_projection), 0, RANGE(0, 1), NULL, "-",
+     "true: the printed Eq. (26) projection without the mass term (reproduces the paper's "
+     "artefact, DESIGN.md §4)"},
+    {"cable", "model", K_ENUM, F(cable_model), 0, RANGE(0, 2), cable_model_names, "-",
+     "cable level of the coupled model: rigid | spring | distributed"},
+    {"cable", "segments", K_INT, F(segments), 0, RANGE(1, 10000), NULL, "-",
+     "segments of the distributed (lumped-mass) cable"},
+    {"cable", "damping_ratio", K_DOUBLE, F(cable_damping_ratio), 0, 0, 1, 0, 1, 0, NULL, "-",
+     "modal damping ratio of the cable modes"},
+    {"axial", "E_Pa", K_DOUBLE, F(axial_E_Pa), 0, POS(0, 1e13), NULL, "Pa",
+     "beam Young's modulus Eb (Ab = mb/rho_b)"},
+    {"axial", "density_kg_m3", K_DOUBLE, F(axial_density_kg_m3), 0, POS(0, 1e5), NULL,
+     "kg/m^3", "beam density rho_b"},
+    {"axial", "modes", K_INT, F(axial_modes), 0, RANGE(1, 5000), NULL, "-",
+     "coupled beam-cable extensional modes kept"},
+    {"axial", "stations_m", K_LIST, F(stations_m), F(n_stations), RANGE(0, 1e4), NULL, "m",
+     "extra beam stations x for T_b output (comma-separated)"},
+    {"axial", "damping_ratio", K_DOUBLE, F(axial_damping_ratio), 0, 0, 1, 0, 1, 0, NULL, "-",
+     "modal damping ratio of the extensional modes"},
+    {"base", "amplitude_m", K_DOUBLE, F(amplitude_m), 0, RANGE(0, 1e3), NULL, "m",
+     "base amplitude a_b"},
+    {"base", "frequency_hz", K_DOUBLE, F(frequency_hz), 0, POS(0, 1e4), NULL, "Hz",
+     "base frequency Omega_b (omega_b = 2 pi Omega_b)"},
+    {"base", "decay_1_s", K_DOUBLE, F(decay_1_s), 0, RANGE(0, 1e4), NULL, "1/s",
+     "base decay rate zeta_b"},
+    {"base", "duration_s", K_DOUBLE, F(duration_s), 0, 0, INFINITY, 1, 0, 1, NULL, "s",
+     "t_s: the base stops (f = 0) from then on; inf = never"},
+    {"base", "initial_state", K_ENUM, F(initial_state), 0, RANGE(0, 1), init_names, "-",
+     "comoving: structure starts moving rigidly with the base (reproduces the paper's "
+     "figures); rest: Eq. (18) as printed, at rest while the base starts at a_b omega_b"},
+    {"model", "type", K_ENUM, F(type), 0, RANGE(0, 4), model_names, "-",
+     "linear | cable | axial | delayed | coupled"},
+    {"model", "flex_modes", K_INT, F(flex_modes), 0, RANGE(1, 200), NULL, "-",
+     "beam-pendulum flexural modes kept"},
+    {"model", "paper_nb", K_BOOL, F(paper_nb), 0, RANGE(0, 1), NULL, "-",
+     "true: N_bj of Eq. (16) as printed, which omits the pendulum's inertia mp Y_j"},
+    {"model", "axial", K_BOOL, F(axial_on), 0, RANGE(0, 1), NULL, "-",
+     "delayed/coupled: also integrate the beam's extensional modes"},
+    {"model", "swing", K_ENUM, F(swing_amplitude_rad), 0, RANGE(0, 0), swing_names, "-",
+     "cable/axial models: pendulum swing phi(t) = phi_mx sin(omega_o t) (prescribed)"},
+    {"model", "swing_amplitude_rad", K_DOUBLE, F(swing_amplitude_rad), 0, RANGE(0, 3.2),
+     NULL, "rad", "phi_mx of the prescribed swing"},
+    {"model", "delay_s", K_DOUBLE, F(delay_s), 0, RANGE(0, 1e3), NULL, "s",
+     "Dt of the delayed cable tension (0 = undelayed)"},
+    {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 2), method_names, "-",
+     "bdf | adams | exact (closed form, linear model only)"},
+    {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
+     "auto | dense | klu (BDF's Newton systems; auto picks by size)"},
+    {"solver", "rtol", K_DOUBLE, F(rtol), 0, RANGE(1e-14, 1.0), NULL, "-",
+     "CVODE relative tolerance"},
+    {"solver", "atol", K_DOUBLE, F(atol), 0, POS(0, 1.0), NULL, "m (modal units)",
+     "CVODE absolute tolerance"},
+    {"solver", "t_end_s", K_DOUBLE, F(t_end_s), 0, POS(0, 1e6), NULL, "s", "end of the run"},
+    {"solver", "max_steps", K_LONG, F(max_steps), 0, RANGE(1, 1e12), NULL, "-",
+     "CVODE step limit per output interval"},
+    {"solver", "max_step_s", K_DOUBLE, F(max_step_s), 0, 0, INFINITY, 0, 1, 0, NULL, "s",
+     "largest CVODE step (0 = no limit)"},
+    {"output", "dt_s", K_DOUBLE, F(dt_s), 0, POS(0, 1e6), NULL, "s",
+     "history output interval"},
+    {"output", "snapshots_s", K_LIST, F(snapshots_s), F(n_snapshots), RANGE(0, 1e6), NULL, "s",
+     "times of the beam-shape snapshots (comma-separated, paper Fig. 6)"},
+    {"output", "shape_points", K_INT, F(shape_points), 0, RANGE(2, 100000), NULL, "-",
+     "points along the beam in shapes.csv and snapshots.csv"},
+};
+#undef F
+#define N_KEYS (sizeof keys / sizeof keys[0])
+
+/* Which keys were given, and where, so that duplicates, requirements and consistency
+ * errors can name the line. */
+typedef struct {
+    bp_case *c;
+    bp_case_error *err;
+    const char *file;
+    int line;
+    int given_line[N_KEYS];
+    int failed;
+    FILE *fp;
+} parse_ctx;
+
+__attribute__((format(printf, 6, 7)))
+static void set_err(bp_case_error *err, const char *file, int line, const char *key,
+                    const char *value, const char *fmt, ...)
+{
+    snprintf(err->file, sizeof err->file, "%s", file ? file : "");
+    err->line = line;
+    snprintf(err->key, sizeof err->key, "%s", key ? key : "");
+    snprintf(err->value, sizeof err->value, "%s", value ? value : "");
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+}
+
+void bp_case_defaults(bp_case *c)
+{
+    memset(c, 0, sizeof *c);
+    c->EI_Nm2 = c->length_m = c->mass_per_length_kg_m = NAN;
+    c->kappa_o = c->mu_r = NAN;
+    c->mass_kg = c->cable_length_m = NAN;
+    c->g_m_s2 = 9.81;
+    c->enabled = 1;
+    c->EA_N = c->cable_density_kg_m3 = NAN;
+    c->area_m2 = 7.0686e-6;          /* 3 mm cord, DESIGN.md §1 (assumed) */
+    c->cable_modes = 25;
+    c->cable_model = BP_CABLE_SPRING;
+    c->segments = 20;
+    c->axial_E_Pa = 2.0e11;          /* steel, DESIGN.md §1 (assumed) */
+    c->axial_density_kg_m3 = 7850.0;
+    c->axial_modes = 20;
+    c->amplitude_m = c->frequency_hz = NAN;
+    c->decay_1_s = 0.0;
+    c->duration_s = INFINITY;
+    c->initial_state = BP_INIT_COMOVING;
+    c->type = BP_MODEL_LINEAR;
+    c->flex_modes = 10;
+    c->swing_amplitude_rad = 1.0;
+    c->method = BP_METHOD_BDF;
+    c->linear_solver = BP_LS_AUTO;
+    c->rtol = 1e-8;
+    c->atol = 1e-12;
+    c->t_end_s = 20.0;
+    c->max_steps = 100000000L;
+    c->dt_s = 0.01;
+    c->shape_points = 201;
+}
+
+static const key_def *find_key(const char *section, const char *key, int *index)
+{
+    for (size_t i = 0; i < N_KEYS; ++i)
+        if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key)) {
+            if (index) *index = (int)i;
+            return &keys[i];
+        }
+    return NULL;
+}
+
+static int section_known(const char *section)
+{
+    for (size_t i = 0; i < N_KEYS; ++i)
+        if (!strcmp(keys[i].section, section))
+            return 1;
+    return 0;
+}
+
+static void range_text(const key_def *k, char *buf, size_t len)
+{
+    if (k->type == K_BOOL) {
+        snprintf(buf, len, "true | false");
+    } else if (k->type == K_ENUM) {
+        size_t o = 0;
+        buf[0] = 0;
+        for (int i = 0; k->names[i] && o < len; ++i)
+            o += (size_t)snprintf(buf + o, len - o, "%s%s", i ? " | " : "", k->names[i]);
+    } else {
+        char hi[32];
+        if (isinf(k->hi)) snprintf(hi, sizeof hi, "inf");
+        else snprintf(hi, sizeof hi, "%g", k->hi);
+        snprintf(buf, len, "%s%g, %s%s %s%s", k->lo_open ? "(" : "[", k->lo, hi,
+                 (k->hi_open || isinf(k->hi)) && !k->allow_inf ? ")" : "]", k->unit,
+                 k->type == K_LIST ? ", comma-separated" : "");
+    }
+}
+
+/* Parse one number strictly: the whole token, finite unless inf is allowed. */
+static int parse_number(const char *s, int allow_inf, double *out)
+{
+    while (isspace((unsigned char)*s)) ++s;
+    if (!*s) return -1;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    while (isspace((unsigned char)*end)) ++end;
+    if (*end || errno == ERANGE) return -1;
+    if (isnan(v)) return -1;
+    if (isinf(v) && !allow_inf) return -1;
+    *out = v;
+    return 0;
+}
+
+static int in_range(const key_def *k, double v)
+{
+    if (isinf(v) && v > 0 && k->allow_inf) return 1;
+    if (k->lo_open ? !(v > k->lo) : !(v >= k->lo)) return 0;
+    if (k->hi_open ? !(v < k->hi) : !(v <= k->hi)) return 0;
+    return 1;
+}
+
+/* Store `value` into key k of case c.  Returns 0 or fills err. */
+static int assign(bp_case *c, const key_def *k, const char *value, const char *file, int line,
+                  bp_case_error *err)
+{
+    char full[128], range[256];
+    snprintf(full, sizeof full, "%s.%s", k->section, k->key);
+    range_text(k, range, sizeof range);
+    char *field = (char *)c + k->offset;
+    char msg[512];
+    switch (k->type) {
+    case K_BOOL: {
+        const char *t[] = {"true", "yes", "on", "1"}, *f[] = {"false", "no", "off", "0"};
+        for (int i = 0; i < 4; ++i) {
+            if (!strcasecmp(value, t[i])) { *(int *)field = 1; return 0; }
+            if (!strcasecmp(value, f[i])) { *(int *)field = 0; return 0; }
+        }
+        set_err(err, file, line, full, value, "not a boolean (allowed: %s)", range);
+        return 2;
+    }
+    case K_ENUM:
+        for (int i = 0; k->names[i]; ++i)
+            if (!strcasecmp(value, k->names[i])) {
+                if (k->names != swing_names)    /* swing has one value: nothing to store */
+                    *(int *)field = i;
+                return 0;
+            }
+        set_err(err, file, line, full, value, "unknown value (allowed: %s)", range);
+        return 2;
+    case K_LIST: {
+        double *arr = (double *)field;
+        int *count = (int *)((char *)c + k->count_offset);
+        int n = 0;
+        char buf[4096];
+        snprintf(buf, sizeof buf, "%s", value);
+        char *save = NULL;
+        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            double v;
+            if (n == BP_MAX_LIST) {
+                snprintf(msg, sizeof msg, "more than %d values", BP_MAX_LIST);
+                set_err(err, file, line, full, value, "%s", msg);
+                return 2;
+            }
+            if (parse_number(tok, 0, &v)) {
+                snprintf(msg, sizeof msg, "'%s' is not a number (allowed: %s)", tok, range);
+                set_err(err, file, line, full, value, "%s", msg);
+                return 2;
+            }
+            if (!in_range(k, v)) {
+                snprintf(msg, sizeof msg, "%g is out of range (allowed: %s)", v, range);
+                set_err(err, file, line, full, value, "%s", msg);
+                return 2;
+            }
+            if (n && !(v > arr[n - 1])) {
+                set_err(err, file, line, full, value, "values must ascend strictly%s", "");
+                return 2;
+            }
+            arr[n++] = v;
+        }
+        *count = n;
+        return 0;
+    }
+    default: {
+        double v;
+        if (parse_number(value, k->allow_inf, &v)) {
+            set_err(err, file, line, full, value,
+                    "not a finite number (allowed: %s)", range);
+            return 2;
+        }
+        if (!in_range(k, v)) {
+            set_err(err, file, line, full, value, "out of range (allowed: %s)", range);
+            return 2;
+        }
+        if (k->type == K_INT || k->type == K_LONG) {
+            if (v != floor(v)) {
+                set_err(err, file, line, full, value, "not an integer (allowed: %s)", range);
+                return 2;
+            }
+            if (k->type == K_INT) *(int *)field = (int)v;
+            else *(long *)field = (long)v;
+        } else {
+            *(double *)field = v;
+        }
+        return 0;
+    }
+    }
+}
+
+static char *counting_reader(char *str, int num, void *stream)
+{
+    parse_ctx *p = stream;
+    char *r = fgets(str, num, p->fp);
+    if (r) {
+        p->line++;
+        size_t len = strlen(r);
+        if (len == (size_t)num - 1 && r[len - 1] != '\n' && !feof(p->fp)) {
+            /* inih would split the line silently; refuse it instead */
+            if (!p->failed) {
+                set_err(p->err, p->file, p->line, "", "", "line longer than %s characters",
+                        "4000");
+                p->failed = 1;
+            }
+            int ch;
+            while ((ch = fgetc(p->fp)) != EOF && ch != '\n') {}
+        }
+    }
+    return r;
+}
+
+static int on_ini_entry(void *user, const char *section, const char *name, const char *value)
+{
+    parse_ctx *p = user;
+    if (p->failed)
+        return 1;
+    if (!name) /* a section header: checked on its first key, or here when empty */
+        return 1;
+    char full[256];
+    snprintf(full, sizeof full, "%s.%s", section, name);
+    if (!section_known(section)) {
+        set_err(p->err, p->file, p->line, full, value,
+                "unknown section [%s] (sections: beam pendulum cable axial base model "
+                "solver output)", section);
+        p->failed = 1;
+        return 1;
+    }
+    int idx;
+    const key_def *k = find_key(section, name, &idx);
+    if (!k) {
+        set_err(p->err, p->file, p->line, full, value,
+                "unknown key (run `bpsim keys` for the list of keys of [%s])", section);
+        p->failed = 1;
+        return 1;
+    }
+    if (p->given_line[idx]) {
+        char msg[64];
+        snprintf(msg, sizeof msg, "%d", p->given_line[idx]);
+        set_err(p->err, p->file, p->line, full, value, "key given twice (first at line %s)",
+                msg);
+        p->failed = 1;
+        return 1;
+    }
+    p->given_line[idx] = p->line;
+    if (assign(p->c, k, value, p->file, p->line, p->err))
+        p->failed = 1;
+    return 1;
+}
+
+static int parse_assignment(const char *a, char *section, char *key, const char **value)
+{
+    const char *dot = strchr(a, '.'), *eq = strchr(a, '=');
+    if (!dot || !eq || dot > eq || dot == a || eq == dot + 1)
+        return -1;
+    size_t ls = (size_t)(dot - a), lk = (size_t)(eq - dot - 1);
+    if (ls >= 64 || lk >= 64)
+        return -1;
+    memcpy(section, a, ls);
+    section[ls] = 0;
+    memcpy(key, dot + 1, lk);
+    key[lk] = 0;
+    *value = eq + 1;
+    return 0;
+}
+
+static int set_with_ctx(parse_ctx *p, const char *assignment)
+{
+    char section[64], key[64];
+    const char *value;
+    if (parse_assignment(assignment, section, key, &value)) {
+        set_err(p->err, "--set", 0, assignment, "",
+                "expected --set section.key=value, e.g. --set beam.EI_Nm2=57.4%s", "");
+        return 2;
+    }
+    int idx;
+    const key_def *k = find_key(section, key, &idx);
+    if (!k) {
+        char full[160];
+        snprintf(full, sizeof full, "%s.%s", section, key);
+        set_err(p->err, "--set", 0, full, value,
+                "unknown key (run `bpsim keys` for every section.key)%s", "");
+        return 2;
+    }
+    p->given_line[idx] = -1;   /* given on the command line */
+    return assign(p->c, k, value, "--set", 0, p->err);
+}
+
+int bp_case_set(bp_case *c, const char *assignment, bp_case_error *err)
+{
+    parse_ctx p;
+    memset(&p, 0, sizeof p);
+    p.c = c;
+    p.err = err;
+    return set_with_ctx(&p, assignment);
+}
+
+double bp_case_omega_o(const bp_case *c) { return sqrt(c->g_m_s2 / c->cable_length_m); }
+
+double bp_case_kappa_o(const bp_case *c)
+{
+    if (c->nondimensional)
+        return c->kappa_o;
+    double w = bp_case_omega_o(c);
+    return c->length_m * pow(c->mass_per_length_kg_m * w * w / c->EI_Nm2, 0.25);
+}
+
+double bp_case_mu_r(const bp_case *c)
+{
+    if (c->nondimensional)
+        return c->mu_r;
+    return c->enabled ? c->mass_per_length_kg_m * c->length_m / c->mass_kg : INFINITY;
+}
+
+static int line_of(const parse_ctx *p, const char *section, const char *key)
+{
+    int idx;
+    return find_key(section, key, &idx) ? (p->given_line[idx] > 0 ? p->given_line[idx] : 0) : 0;
+}
+
+static int validate_ctx(parse_ctx *p, int modes_only)
+{
+    bp_case *c = p->c;
+    bp_case_error *err = p->err;
+    const char *file = p->file;
+    char v[64];
+    int have_phys_beam = isfinite(c->EI_Nm2) || isfinite(c->length_m) ||
+                         isfinite(c->mass_per_length_kg_m);
+    /* nondimensional form: kappa_o and mu_r without the physical set (modes only) */
+    if (!have_phys_beam && isfinite(c->kappa_o)) {
+        if (!modes_only) {
+            set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
+                    "the nondimensional form (kappa_o, mu_r without EI_Nm2, length_m, "
+                    "mass_per_length_kg_m) is only accepted by `bpsim modes`%s", "");
+            return 2;
+        }
+        if (!isfinite(c->mu_r) && c->enabled) {
+            set_err(err, file, 0, "beam.mu_r", "",
+                    "missing required key (with beam.kappa_o in place of the physical "
+                    "properties, beam.mu_r is needed too)%s", "");
+            return 2;
+        }
+        c->nondimensional = 1;
+        if (!c->enabled) c->mu_r = INFINITY;
+        return 0;
+    }
+    c->nondimensional = 0;
+    struct { const char *s, *k; double val; } req[] = {
+        {"beam", "EI_Nm2", c->EI_Nm2},
+        {"beam", "length_m", c->length_m},
+        {"beam", "mass_per_length_kg_m", c->mass_per_length_kg_m},
+        {"pendulum", "length_m", c->cable_length_m},
+    };
+    for (size_t i = 0; i < sizeof req / sizeof req[0]; ++i)
+        if (!isfinite(req[i].val) && !(i == 0 && isfinite(c->kappa_o))) {
+            char full[128];
+            snprintf(full, sizeof full, "%s.%s", req[i].s, req[i].k);
+            set_err(err, file, 0, full, "",
+                    "missing required key in [%s]", req[i].s);
+            return 2;
+        }
+    if (c->enabled && !isfinite(c->mass_kg) && !isfinite(c->mu_r)) {
+        set_err(err, file, 0, "pendulum.mass_kg", "",
+                "missing required key in [pendulum] (or give beam.mu_r)%s", "");
+        return 2;
+    }
+    /* derived keys: kappa_o sets EI with the rest fixed; mu_r sets mp */
+    if (isfinite(c->kappa_o)) {
+        double w = bp_case_omega_o(c);
+        if (isfinite(c->EI_Nm2) && line_of(p, "beam", "EI_Nm2") && line_of(p, "beam", "kappa_o")) {
+            set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
+                    "give either beam.EI_Nm2 or beam.kappa_o, not both%s", "");
+            return 2;
+        }
+        c->EI_Nm2 = c->mass_per_length_kg_m * w * w * pow(c->length_m / c->kappa_o, 4.0);
+    }
+    if (isfinite(c->mu_r)) {
+        if (isfinite(c->mass_kg) && line_of(p, "pendulum", "mass_kg") && line_of(p, "beam", "mu_r")) {
+            set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
+                    "give either pendulum.mass_kg or beam.mu_r, not both%s", "");
+            return 2;
+        }
+        c->mass_kg = c->mass_per_length_kg_m * c->length_m / c->mu_r;
+    }
+    if (!isfinite(c->mass_kg)) c->mass_kg = 0.0;   /* lone beam without a mass given */
+    if (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2)) {
+        snprintf(v, sizeof v, "%g", c->EI_Nm2);
+        set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
+        return 2;
+    }
+    if (modes_only)
+        return 0;
+    if (!isfinite(c->amplitude_m) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
+        set_err(err, file, 0, "base.amplitude_m", "", "missing required key in [base]%s", "");
+        return 2;
+    }
+    if (!isfinite(c->frequency_hz) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
+        set_err(err, file, 0, "base.frequency_hz", "", "missing required key in [base]%s", "");
+        return 2;
+    }
+    if (c->type != BP_MODEL_LINEAR) {
+        if (!isfinite(c->EA_N)) {
+            set_err(err, file, 0, "cable.EA_N", "",
+                    "missing required key in [cable] (model.type needs the cable)%s", "");
+            return 2;
+        }
+        if (!isfinite(c->cable_density_kg_m3)) {
+            set_err(err, file, 0, "cable.density_kg_m3", "",
+                    "missing required key in [cable] (model.type needs the cable)%s", "");
+            return 2;
+        }
+        if (!c->enabled) {
+            set_err(err, file, line_of(p, "pendulum", "enabled"), "pendulum.enabled", "false",
+                    "model.type %s needs the pendulum", bp_model_name(c->type));
+            return 2;
+        }
+    }
+    if (c->method == BP_METHOD_EXACT && c->type != BP_MODEL_LINEAR) {
+        set_err(err, file, line_of(p, "solver", "method"), "solver.method", "exact",
+                "the closed form exists for model.type = linear only%s", "");
+        return 2;
+    }
+    if (c->dt_s > c->t_end_s) {
+        snprintf(v, sizeof v, "%g", c->dt_s);
+        set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
+                "must not exceed solver.t_end_s%s", "");
+        return 2;
+    }
+    if (c->t_end_s / c->dt_s > 2e7) {
+        snprintf(v, sizeof v, "%g", c->dt_s);
+        set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
+                "more than 2e7 output rows: raise output.dt_s or lower solver.t_end_s%s", "");
+        return 2;
+    }
+    for (int i = 0; i < c->n_snapshots; ++i)
+        if (c->snapshots_s[i] > c->t_end_s) {
+            snprintf(v, sizeof v, "%g", c->snapshots_s[i]);
+            set_err(err, file, line_of(p, "output", "snapshots_s"), "output.snapshots_s", v,
+                    "snapshot after solver.t_end_s%s", "");
+            return 2;
+        }
+    for (int i = 0; i < c->n_stations; ++i)
+        if (c->stations_m[i] > c->length_m) {
+            snprintf(v, sizeof v, "%g", c->stations_m[i]);
+            set_err(err, file, line_of(p, "axial", "stations_m"), "axial.stations_m", v,
+                    "station beyond the beam tip (beam.length_m)%s", "");
+            return 2;
+        }
+    return 0;
+}
+
+int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err)
+{
+    parse_ctx p;
+    memset(&p, 0, sizeof p);
+    p.c = c;
+    p.err = err;
+    p.file = c->path;
+    return validate_ctx(&p, modes_only);
+}
+
+int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
+                 bp_case *c, bp_case_error *err)
+{
+    memset(err, 0, sizeof *err);
+    bp_case_defaults(c);
+    parse_ctx p;
+    memset(&p, 0, sizeof p);
+    p.c = c;
+    p.err = err;
+    p.file = path;
+    snprintf(c->path, sizeof c->path, "%s", path);
+    const char *base = strrchr(path, '/');
+    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
+    char *dot = strrchr(c->name, '.');
+    if (dot && dot != c->name) *dot = 0;
+    p.fp = fopen(path, "r");
+    if (!p.fp) {
+        set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
+        return 2;
+    }
+    int rc = ini_parse_stream(counting_reader, &p, on_ini_entry, &p);
+    fclose(p.fp);
+    if (p.failed)
+        return 2;
+    if (rc != 0) {
+        set_err(err, path, rc > 0 ? rc : 0, "", "",
+                "malformed line (expected [section], key = value, or a ; comment)%s", "");
+        return 2;
+    }
+    for (int i = 0; i < n_set; ++i)
+        if (set_with_ctx(&p, set[i]))
+            return 2;
+    return validate_ctx(&p, modes_only);
+}
+
+void bp_case_error_print(const bp_case_error *err, FILE *out)
+{
+    if (err->line > 0)
+        fprintf(out, "%s:%d: ", err->file, err->line);
+    else if (err->file[0])
+        fprintf(out, "%s: ", err->file);
+    if (err->key[0]) {
+        fprintf(out, "%s", err->key);
+        if (err->value[0])
+            fprintf(out, " = %s", err->value);
+        fprintf(out, ": ");
+    }
+    fprintf(out, "%s\n", err->message);
+}
+
+const char *bp_model_name(bp_model_type t) { return model_names[t]; }
+const char *bp_method_name(bp_method m) { return method_names[m]; }
+const char *bp_linsolver_name(bp_linsolver l) { return ls_names[l]; }
+
+void bp_case_print_keys(FILE *out, int markdown)
+{
+    const char *sec = "";
+    bp_case d;
+    bp_case_defaults(&d);
+    if (markdown)
+        fprintf(out, "| key | meaning | unit | default | allowed |\n|---|---|---|---|---|\n");
+    for (size_t i = 0; i < N_KEYS; ++i) {
+        const key_def *k = &keys[i];
+        char range[256], def[64];
+        range_text(k, range, sizeof range);
+        const char *field = (const char *)&d + k->offset;
+        switch (k->type) {
+        case K_DOUBLE: {
+            double v = *(const double *)field;
+            if (isnan(v)) snprintf(def, sizeof def, "required");
+            else snprintf(def, sizeof def, "%g", v);
+            if (!strcmp(k->key, "kappa_o") || !strcmp(k->key, "mu_r"))
+                snprintf(def, sizeof def, "-");
+            break;
+        }
+        case K_INT: snprintf(def, sizeof def, "%d", *(const int *)field); break;
+        case K_LONG: snprintf(def, sizeof def, "%ld", *(const long *)field); break;
+        case K_BOOL: snprintf(def, sizeof def, "%s", *(const int *)field ? "true" : "false"); break;
+        case K_ENUM:
+            snprintf(def, sizeof def, "%s",
+                     k->names == swing_names ? "prescribed" : k->names[*(const int *)field]);
+            break;
+        default: snprintf(def, sizeof def, "(none)"); break;
+        }
+        if (markdown) {
+            fprintf(out, "| `%s.%s` | %s | %s | %s | %s |\n", k->section, k->key, k->help,
+                    k->unit, def, range);
+        } else {
+            if (strcmp(sec, k->section)) {
+                fprintf(out, "[%s]\n", k->section);
+                sec = k->section;
+            }
+            fprintf(out, "  %-22s %s\n  %-22s unit %s; default %s; allowed %s\n", k->key,
+                    k->help, "", k->unit, def, range);
+        }
+    }
+}
+
+void bp_case_echo(const bp_case *c,
+                  void (*emit)(void *user, const char *section, const char *key,
+                               const char *value),
+                  void *user)
+{
+    for (size_t i = 0; i < N_KEYS; ++i) {
+        const key_def *k = &keys[i];
+        const char *field = (const char *)c + k->offset;
+        char buf[2048];
+        switch (k->type) {
+        case K_DOUBLE: snprintf(buf, sizeof buf, "%.10g", *(const double *)field); break;
+        case K_INT: snprintf(buf, sizeof buf, "%d", *(const int *)field); break;
+        case K_LONG: snprintf(buf, sizeof buf, "%ld", *(const long *)field); break;
+        case K_BOOL: snprintf(buf, sizeof buf, "%s", *(const int *)field ? "true" : "false"); break;
+        case K_ENUM:
+            snprintf(buf, sizeof buf, "%s",
+                     k->names == swing_names ? "prescribed" : k->names[*(const int *)field]);
+            break;
+        case K_LIST: {
+            const double *arr = (const double *)field;
+            int n = *(const int *)((const char *)c + k->count_offset);
+            size_t o = 0;
+            buf[0] = 0;
+            for (int j = 0; j < n && o < sizeof buf - 32; ++j)
+                o += (size_t)snprintf(buf + o, sizeof buf - o, "%s%.10g", j ? "," : "", arr[j]);
+            break;
+        }
+        }
+        emit(user, k->section, k->key, buf);
+    }
+}

@@ -1,0 +1,245 @@
+/* linear.c - the linear base-excited beam-pendulum (DESIGN.md §2-3, paper Eqs. 10-20).
+ *
+ * Static-dynamic superposition: w(x,t) = f(t) + sum_j a_j(t) psi_j(x) and, for the
+ * pendulum mass, yp = f + sum_j a_j Y_j (the static solution translates beam AND mass
+ * rigidly), with
+ *
+ *     a_j'' + 2 zeta w_j a_j' + w_j^2 a_j = -(N_bj/N_jj) f''(t).
+ *
+ * CVODE integrates the displacement form b_j = a_j + (N_bj/N_jj) f (DESIGN.md §4), which
+ * needs only f and f' and is continuous through the stop of the base at t_s:
+ *
+ *     b_j'' + 2 zeta w_j b_j' + w_j^2 b_j = (N_bj/N_jj)(w_j^2 f + 2 zeta w_j f').
+ *
+ * Outputs recover a_j = b_j - (N_bj/N_jj) f, i.e. the static correction.  Initial state:
+ * comoving a_j = a_j' = 0 (b_j(0) = 0, b_j'(0) = (N_bj/N_jj) f'(0)); rest, Eq. (18):
+ * w = w' = 0, i.e. b_j(0) = b_j'(0) = 0.  The tip shear is Q = mp yp'' = mp omega_o^2
+ * (wL - yp) (paper Eq. A.7 with the linear pendulum Eq. 1d). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "bpsim/base.h"
+#include "bpsim/exact.h"
+#include "bpsim/model.h"
+
+static const char *const linear_cols[] = {"t_s",   "base_m",  "wL_m",       "wL_rel_m",
+                                          "yp_m",  "phi_rad", "dwL_dt_m_s", "Q_N"};
+
+typedef struct {
+    bp_flexmodes *modes;
+    bp_base base;          /* the active base motion (amplitude 0 after t_s)           */
+    double zeta;
+    double *nb_over_njj;   /* N_bj/N_jj (corrected, or Eq. 16 as printed)               */
+    double mp_kg, lc_m, omega_o;
+    int pendulum;
+    bp_exact_osc *exact;   /* closed form of each mode (NULL if not available)          */
+    int jac_slot0;
+} linear_impl;
+
+static int linear_rhs(double t, const double *y, double *ydot, void *user)
+{
+    bp_model *m = user;
+    linear_impl *L = m->impl;
+    double f, fd;
+    bp_base_eval(&L->base, t, &f, &fd, NULL);
+    int n = L->modes->n;
+    for (int j = 0; j < n; ++j) {
+        double w = L->modes->omega_rad_s[j], b = y[2 * j], v = y[2 * j + 1];
+        double cz = 2.0 * L->zeta * w;
+        ydot[2 * j] = v;
+        ydot[2 * j + 1] = -w * w * b - cz * v + L->nb_over_njj[j] * (w * w * f + cz * fd);
+    }
+    return 0;
+}
+
+static int linear_jac(double t, const double *y, double *slot, void *user)
+{
+    (void)t; (void)y;
+    bp_model *m = user;
+    linear_impl *L = m->impl;
+    for (int j = 0; j < L->modes->n; ++j) {
+        double w = L->modes->omega_rad_s[j];
+        slot[3 * j] = 1.0;                      /* d(b')/dv   */
+        slot[3 * j + 1] = -w * w;               /* d(v')/db   */
+        slot[3 * j + 2] = -2.0 * L->zeta * w;   /* d(v')/dv   */
+    }
+    for (int s = 3 * L->modes->n; s < m->pattern.nslots; ++s)
+        slot[s] = 0.0;                          /* explicit diagonal */
+    return 0;
+}
+
+/* Relative modal coordinates a_j, a_j' at (t, y): the static correction. */
+static void relative_coords(const linear_impl *L, double t, const double *y, int j,
+                            double *a, double *ad)
+{
+    double f, fd;
+    bp_base_eval(&L->base, t, &f, &fd, NULL);
+    *a = y[2 * j] - L->nb_over_njj[j] * f;
+    *ad = y[2 * j + 1] - L->nb_over_njj[j] * fd;
+}
+
+static int linear_output(bp_model *m, double t, const double *y, double *row)
+{
+    linear_impl *L = m->impl;
+    const bp_flexmodes *fm = L->modes;
+    double f, fd;
+    bp_base_eval(&L->base, t, &f, &fd, NULL);
+    double wL = f, yp = L->pendulum ? f : 0.0, dwL = fd;
+    for (int j = 0; j < fm->n; ++j) {
+        double a, ad;
+        relative_coords(L, t, y, j, &a, &ad);
+        wL += a * fm->psi_tip[j];
+        dwL += ad * fm->psi_tip[j];
+        if (L->pendulum)
+            yp += a * fm->Y_m[j];
+    }
+    row[0] = t;
+    row[1] = f;
+    row[2] = wL;
+    row[3] = wL - f;
+    row[4] = yp;
+    row[5] = L->pendulum ? yp / L->lc_m : 0.0;
+    row[6] = dwL;
+    row[7] = L->pendulum ? L->mp_kg * L->omega_o * L->omega_o * (wL - yp) : 0.0;
+    return 0;
+}
+
+static int linear_shape(bp_model *m, double t, const double *y, int nx, const double *x_m,
+                        double *w_m, double *yp_m)
+{
+    linear_impl *L = m->impl;
+    double f;
+    bp_base_eval(&L->base, t, &f, NULL, NULL);
+    for (int i = 0; i < nx; ++i)
+        w_m[i] = f;
+    *yp_m = L->pendulum ? f : 0.0;
+    for (int j = 0; j < L->modes->n; ++j) {
+        double a, ad;
+        relative_coords(L, t, y, j, &a, &ad);
+        for (int i = 0; i < nx; ++i)
+            w_m[i] += a * bp_flexmodes_psi(L->modes, j, x_m[i], 0);
+        if (L->pendulum)
+            *yp_m += a * L->modes->Y_m[j];
+    }
+    return 0;
+}
+
+static int linear_at_break(bp_model *m, int k, double t, double *y)
+{
+    (void)k; (void)t; (void)y;
+    linear_impl *L = m->impl;
+    L->base.amplitude_m = 0.0;     /* the base stops at t_s; b, b' are continuous */
+    return 0;
+}
+
+static int linear_exact(bp_model *m, double t, double *y)
+{
+    linear_impl *L = m->impl;
+    if (!L->exact)
+        return -1;
+    for (int j = 0; j < L->modes->n; ++j)
+        bp_exact_eval(&L->exact[j], t, &y[2 * j], &y[2 * j + 1]);
+    return 0;
+}
+
+static void linear_destroy(bp_model *m)
+{
+    linear_impl *L = m->impl;
+    if (!L)
+        return;
+    bp_flexmodes_free(L->modes);
+    free(L->nb_over_njj);
+    free(L->exact);
+    free(L);
+}
+
+int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    bp_model *m = calloc(1, sizeof *m);
+    linear_impl *L = calloc(1, sizeof *L);
+    if (!m || !L) {
+        free(m);
+        free(L);
+        return -1;
+    }
+    m->impl = L;
+    m->name = "linear";
+    m->destroy = linear_destroy;
+    bp_flex_params fp = {.EI_Nm2 = c->EI_Nm2, .length_m = c->length_m,
+                         .mass_per_length_kg_m = c->mass_per_length_kg_m,
+                         .mass_kg = c->mass_kg, .cable_length_m = c->cable_length_m,
+                         .g_m_s2 = c->g_m_s2, .pendulum = c->enabled};
+    int n = c->flex_modes;
+    if (bp_flexmodes_create(&fp, n, &L->modes)) {
+        snprintf(err, errlen, "could not compute %d beam-pendulum modes for this case", n);
+        bp_model_free(m);
+        return 2;
+    }
+    m->flex = L->modes;
+    L->pendulum = c->enabled;
+    L->mp_kg = c->enabled ? c->mass_kg : 0.0;
+    L->lc_m = c->cable_length_m;
+    L->omega_o = L->modes->omega_o_rad_s;
+    L->zeta = c->damping_ratio;
+    L->base = (bp_base){.amplitude_m = c->amplitude_m,
+                        .omega_b_rad_s = 2.0 * M_PI * c->frequency_hz,
+                        .decay_1_s = c->decay_1_s, .duration_s = INFINITY};
+    L->nb_over_njj = calloc((size_t)n, sizeof(double));
+    m->y0 = calloc((size_t)2 * n, sizeof(double));
+    L->exact = calloc((size_t)n, sizeof(bp_exact_osc));
+    if (!L->nb_over_njj || !m->y0 || !L->exact) {
+        bp_model_free(m);
+        return -1;
+    }
+    double fd0;
+    bp_base_eval(&L->base, 0.0, NULL, &fd0, NULL);
+    bp_base true_base = L->base;
+    true_base.duration_s = c->duration_s;
+    for (int j = 0; j < n; ++j) {
+        double nb = c->paper_nb ? L->modes->Nbj_paper_kg[j] : L->modes->Nbj_kg[j];
+        L->nb_over_njj[j] = nb / L->modes->Njj_kg[j];
+        m->y0[2 * j] = 0.0;
+        m->y0[2 * j + 1] = c->initial_state == BP_INIT_COMOVING ? L->nb_over_njj[j] * fd0 : 0.0;
+        double w = L->modes->omega_rad_s[j];
+        if (!L->exact ||
+            bp_exact_init(&L->exact[j], &true_base, w, L->zeta, L->nb_over_njj[j] * w * w,
+                          2.0 * L->zeta * w * L->nb_over_njj[j], m->y0[2 * j],
+                          m->y0[2 * j + 1])) {
+            free(L->exact);
+            L->exact = NULL;
+        }
+    }
+    bp_layout_init(&m->layout, n, 0, 0, 0, 0);
+    if (bp_jacpattern_init(&m->pattern, m->layout.n)) {
+        bp_model_free(m);
+        return -1;
+    }
+    for (int j = 0; j < n; ++j) {
+        int q = bp_q(&m->layout, BP_BLK_FLEX, j), v = bp_v(&m->layout, BP_BLK_FLEX, j);
+        if (bp_jacpattern_add(&m->pattern, q, v) < 0 || bp_jacpattern_add(&m->pattern, v, q) < 0 ||
+            bp_jacpattern_add(&m->pattern, v, v) < 0) {
+            bp_model_free(m);
+            return -1;
+        }
+    }
+    if (bp_jacpattern_finalize(&m->pattern)) {
+        bp_model_free(m);
+        return -1;
+    }
+    m->ode = (bp_ode){.n = m->layout.n, .rhs = linear_rhs, .jac = linear_jac,
+                      .pattern = &m->pattern, .user = m};
+    m->ncols = (int)(sizeof linear_cols / sizeof linear_cols[0]);
+    m->cols = linear_cols;
+    m->output = linear_output;
+    m->shape = linear_shape;
+    m->at_break = linear_at_break;
+    m->exact_state = linear_exact;
+    if (isfinite(c->duration_s) && c->duration_s < c->t_end_s) {
+        m->breaks_s[0] = c->duration_s;
+        m->n_breaks = 1;
+    }
+    *out = m;
+    return 0;
+}

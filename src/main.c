@@ -1,0 +1,359 @@
+/* main.c - the bpsim command line: subcommands run, modes, keys.
+ *
+ * Exit status: 0 success; 2 bad input (case file, --set, command line); 3 solver failure
+ * (CVODE flag, time reached and a hint on stderr); 4 output could not be written.
+ * A failed run writes nothing: outputs are committed by rename only after success. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bpsim/case.h"
+#include "bpsim/flexmodes.h"
+#include "bpsim/model.h"
+#include "bpsim/run.h"
+#include "bpsim/table.h"
+
+#define EXIT_BADINPUT 2
+#define EXIT_SOLVER 3
+#define EXIT_IO 4
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+        "usage: bpsim <command> [options]\n"
+        "\n"
+        "commands:\n"
+        "  run CASE [--set S.K=V]... [-o DIR]\n"
+        "      integrate the case's model; writes DIR/history.csv, DIR/snapshots.csv,\n"
+        "      DIR/summary.json (default DIR: out/<case name>)\n"
+        "  modes CASE [--set S.K=V]... [--modes K] [-o DIR]\n"
+        "      beam-pendulum eigenset: table on stdout; DIR/modes.csv, DIR/shapes.csv\n"
+        "  modes --kappa-o A:B:N --mu-r M [--modes K] [-o DIR]\n"
+        "      nondimensional sweep (paper Fig. 3): DIR/modes_sweep.csv\n"
+        "  keys [--markdown]\n"
+        "      every case-file key with its unit, default and allowed range\n"
+        "  help\n"
+        "\n"
+        "exit status: 0 ok, 2 bad input, 3 solver failure, 4 output not written\n");
+}
+
+typedef struct {
+    const char *case_path, *out_dir, *kappa_spec;
+    double mu_r;
+    int n_modes, n_set, markdown;
+    const char *set[BP_MAX_SET];
+} cli_args;
+
+static int parse_args(int argc, char **argv, cli_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->mu_r = NAN;
+    for (int i = 0; i < argc; ++i) {
+        const char *s = argv[i];
+        int has_next = i + 1 < argc;
+        if (!strcmp(s, "--set") || !strcmp(s, "-s")) {
+            if (!has_next) { fprintf(stderr, "bpsim: --set needs section.key=value\n"); return -1; }
+            if (a->n_set == BP_MAX_SET) { fprintf(stderr, "bpsim: too many --set\n"); return -1; }
+            a->set[a->n_set++] = argv[++i];
+        } else if (!strncmp(s, "--set=", 6)) {
+            if (a->n_set == BP_MAX_SET) { fprintf(stderr, "bpsim: too many --set\n"); return -1; }
+            a->set[a->n_set++] = s + 6;
+        } else if (!strcmp(s, "-o") || !strcmp(s, "--output")) {
+            if (!has_next) { fprintf(stderr, "bpsim: -o needs a directory\n"); return -1; }
+            a->out_dir = argv[++i];
+        } else if (!strcmp(s, "--modes")) {
+            char *end;
+            long v = has_next ? strtol(argv[i + 1], &end, 10) : 0;
+            if (!has_next || *end || v < 1 || v > 200) {
+                fprintf(stderr, "bpsim: --modes needs an integer in [1, 200]\n");
+                return -1;
+            }
+            a->n_modes = (int)v;
+            ++i;
+        } else if (!strcmp(s, "--kappa-o")) {
+            if (!has_next) { fprintf(stderr, "bpsim: --kappa-o needs A:B:N\n"); return -1; }
+            a->kappa_spec = argv[++i];
+        } else if (!strcmp(s, "--mu-r")) {
+            char *end;
+            double v = has_next ? strtod(argv[i + 1], &end) : NAN;
+            if (!has_next || *end || !(v > 0) || !isfinite(v)) {
+                fprintf(stderr, "bpsim: --mu-r needs a positive number\n");
+                return -1;
+            }
+            a->mu_r = v;
+            ++i;
+        } else if (!strcmp(s, "--markdown")) {
+            a->markdown = 1;
+        } else if (s[0] == '-' && s[1]) {
+            fprintf(stderr, "bpsim: unknown option %s (see bpsim help)\n", s);
+            return -1;
+        } else if (!a->case_path) {
+            a->case_path = s;
+        } else {
+            fprintf(stderr, "bpsim: unexpected argument %s\n", s);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int load_case(const cli_args *a, int modes_only, bp_case *c)
+{
+    if (!a->case_path) {
+        fprintf(stderr, "bpsim: a case file is needed (see bpsim help)\n");
+        return EXIT_BADINPUT;
+    }
+    bp_case_error err;
+    if (bp_case_load(a->case_path, a->n_set, a->set, modes_only, c, &err)) {
+        fprintf(stderr, "bpsim: ");
+        bp_case_error_print(&err, stderr);
+        return EXIT_BADINPUT;
+    }
+    return 0;
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    cli_args a;
+    if (parse_args(argc, argv, &a))
+        return EXIT_BADINPUT;
+    bp_case c;
+    int rc = load_case(&a, 0, &c);
+    if (rc)
+        return rc;
+    char dir[1100], err[1024] = "";
+    if (a.out_dir)
+        snprintf(dir, sizeof dir, "%s", a.out_dir);
+    else
+        snprintf(dir, sizeof dir, "out/%s", c.name);
+    bp_model *m = NULL;
+    rc = bp_model_create(&c, &m, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "bpsim: %s: %s\n", c.path, rc < 0 ? "out of memory" : err);
+        return EXIT_BADINPUT;
+    }
+    bp_run_result r;
+    rc = bp_run(&c, m, &r, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "bpsim: %s: %s\nbpsim: no output written\n", c.path,
+                rc < 0 ? "out of memory" : err);
+        bp_run_result_free(&r);
+        bp_model_free(m);
+        return rc == 2 ? EXIT_BADINPUT : EXIT_SOLVER;
+    }
+    if (bp_run_write(&c, m, &r, dir, err, sizeof err)) {
+        fprintf(stderr, "bpsim: %s\nbpsim: no output written\n", err);
+        rc = EXIT_IO;
+    } else {
+        printf("bpsim: %s (%s model, %d states, %s) -> %s/  [%ld steps, %.3f s]\n", c.name,
+               m->name, m->layout.n, r.exact ? "exact" : bp_method_name(c.method), dir,
+               r.stats.steps, r.wall_s);
+    }
+    bp_run_result_free(&r);
+    bp_model_free(m);
+    return rc;
+}
+
+static const char *const mode_cols[] = {"mode",     "omega_rad_s",       "w_tilde",
+                                        "kappa_over_pi", "wL_over_wmx",
+                                        "log10_yp_over_wmx", "Njj", "Nbj"};
+
+static void mode_row(const bp_flexmodes *m, int j, double *row)
+{
+    row[0] = j + 1;
+    row[1] = m->omega_rad_s[j];
+    row[2] = m->w_tilde[j];
+    row[3] = m->kappa[j] / M_PI;
+    row[4] = m->psi_tip[j];
+    row[5] = m->p.pendulum ? log10(fabs(m->Y_m[j])) : -INFINITY;
+    row[6] = m->Njj_kg[j];
+    row[7] = m->Nbj_kg[j];
+}
+
+static int parse_range(const char *spec, double *a, double *b, int *n)
+{
+    char tail;
+    if (sscanf(spec, "%lf:%lf:%d%c", a, b, n, &tail) != 3 || !(*a > 0) || !(*b >= *a) ||
+        *n < 1 || *n > 1000000 || !isfinite(*b))
+        return -1;
+    return 0;
+}
+
+static int cmd_modes_sweep(const cli_args *a)
+{
+    double k0, k1;
+    int np;
+    if (parse_range(a->kappa_spec, &k0, &k1, &np) || k0 < 0.01 || k1 > 100) {
+        fprintf(stderr, "bpsim: --kappa-o %s: expected A:B:N with 0.01 <= A <= B <= 100, "
+                "N >= 1\n", a->kappa_spec);
+        return EXIT_BADINPUT;
+    }
+    if (!isfinite(a->mu_r)) {
+        fprintf(stderr, "bpsim: --kappa-o needs --mu-r M\n");
+        return EXIT_BADINPUT;
+    }
+    int nm = a->n_modes ? a->n_modes : 3;
+    int nc = 2 + 4 * nm;
+    char **names = calloc((size_t)nc, sizeof(char *));
+    const char *stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx"};
+    names[0] = strdup("kappa_o");
+    names[1] = strdup("mu_r");
+    for (int j = 0; j < nm; ++j)
+        for (int q = 0; q < 4; ++q) {
+            char buf[64];
+            snprintf(buf, sizeof buf, "%s_%d", stem[q], j + 1);
+            names[2 + 4 * j + q] = strdup(buf);
+        }
+    bp_table t;
+    bp_table_init(&t, nc, (const char *const *)names);
+    for (int i = 0; i < nc; ++i) free(names[i]);
+    free(names);
+    double *row = calloc((size_t)nc, sizeof(double));
+    int rc = 0;
+    for (int i = 0; i < np && !rc; ++i) {
+        double ko = np == 1 ? k0 : k0 + (k1 - k0) * i / (np - 1);
+        bp_flexmodes *m;
+        if (bp_flexmodes_create_nd(ko, a->mu_r, nm, &m)) {
+            fprintf(stderr, "bpsim: modes failed at kappa_o = %g\n", ko);
+            rc = EXIT_SOLVER;
+            break;
+        }
+        row[0] = ko;
+        row[1] = a->mu_r;
+        for (int j = 0; j < nm; ++j) {
+            double mr[8];
+            mode_row(m, j, mr);
+            row[2 + 4 * j] = mr[2];
+            row[3 + 4 * j] = mr[3];
+            row[4 + 4 * j] = mr[4];
+            row[5 + 4 * j] = mr[5];
+        }
+        bp_table_add_row(&t, row);
+        bp_flexmodes_free(m);
+    }
+    free(row);
+    if (!rc) {
+        char dir[1100], err[1024];
+        snprintf(dir, sizeof dir, "%s", a->out_dir ? a->out_dir : "out/modes-sweep");
+        bp_outset o = {0};
+        if (bp_mkdir_p(dir, err, sizeof err) ||
+            bp_table_write_csv(&t, bp_outset_add(&o, dir, "modes_sweep.csv"), err, sizeof err) ||
+            bp_outset_commit(&o, err, sizeof err)) {
+            bp_outset_abort(&o);
+            fprintf(stderr, "bpsim: %s\n", err);
+            rc = EXIT_IO;
+        } else {
+            printf("bpsim: %d points, mu_r = %g, %d modes -> %s/modes_sweep.csv\n", np, a->mu_r,
+                   nm, dir);
+        }
+    }
+    bp_table_free(&t);
+    return rc;
+}
+
+static int cmd_modes(int argc, char **argv)
+{
+    cli_args a;
+    if (parse_args(argc, argv, &a))
+        return EXIT_BADINPUT;
+    if (a.kappa_spec)
+        return cmd_modes_sweep(&a);
+    bp_case c;
+    int rc = load_case(&a, 1, &c);
+    if (rc)
+        return rc;
+    int nm = a.n_modes ? a.n_modes : c.flex_modes;
+    if (nm < 1 || nm > 200)
+        return EXIT_BADINPUT;
+    bp_flexmodes *m = NULL;
+    if (c.nondimensional) {
+        rc = bp_flexmodes_create_nd(c.kappa_o, c.enabled ? c.mu_r : INFINITY, nm, &m);
+    } else {
+        bp_flex_params fp = {c.EI_Nm2, c.length_m, c.mass_per_length_kg_m, c.mass_kg,
+                             c.cable_length_m, c.g_m_s2, c.enabled};
+        rc = bp_flexmodes_create(&fp, nm, &m);
+    }
+    if (rc) {
+        fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c.path);
+        return EXIT_SOLVER;
+    }
+    printf("# beam-pendulum modes of %s: kappa_o = %.6g, mu_r = %.6g, omega_o = %.6g rad/s%s\n",
+           c.name, m->kappa_o, m->mu_r, m->omega_o_rad_s,
+           c.nondimensional ? " (nondimensional: lb = mb = omega_o = 1, N in units of mb lb)"
+                            : "");
+    printf("%4s %14s %11s %13s %11s %17s %12s %12s\n", "mode", "omega_rad_s", "w_tilde",
+           "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx", "Njj_kg", "Nbj_kg");
+    bp_table t;
+    bp_table_init(&t, 8, mode_cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[8];
+        mode_row(m, j, row);
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %11.6f %13.6f %11.6f %17.6f %12.6g %12.6g\n", j + 1, row[1], row[2],
+               row[3], row[4], row[5], row[6], row[7]);
+    }
+    if (a.out_dir) {
+        int np = c.shape_points;
+        const char **names = calloc((size_t)nm + 1, sizeof(char *));
+        char (*buf)[32] = calloc((size_t)nm, sizeof *buf);
+        names[0] = "x_m";
+        for (int j = 0; j < nm; ++j) {
+            snprintf(buf[j], sizeof buf[j], "psi_%d", j + 1);
+            names[j + 1] = buf[j];
+        }
+        bp_table sh;
+        bp_table_init(&sh, nm + 1, names);
+        double *row = calloc((size_t)nm + 1, sizeof(double));
+        double L = m->p.length_m;
+        for (int i = 0; i <= np; ++i) {
+            /* last row: the pendulum mass at x = lb + lc (amplitude Y_j) */
+            row[0] = i < np ? L * i / (np - 1) : L + m->p.cable_length_m;
+            for (int j = 0; j < nm; ++j)
+                row[j + 1] = i < np ? bp_flexmodes_psi(m, j, row[0], 0) : m->Y_m[j];
+            bp_table_add_row(&sh, row);
+        }
+        free(row);
+        char err[1024];
+        bp_outset o = {0};
+        if (bp_mkdir_p(a.out_dir, err, sizeof err) ||
+            bp_table_write_csv(&t, bp_outset_add(&o, a.out_dir, "modes.csv"), err, sizeof err) ||
+            bp_table_write_csv(&sh, bp_outset_add(&o, a.out_dir, "shapes.csv"), err,
+                               sizeof err) ||
+            bp_outset_commit(&o, err, sizeof err)) {
+            bp_outset_abort(&o);
+            fprintf(stderr, "bpsim: %s\n", err);
+            rc = EXIT_IO;
+        }
+        bp_table_free(&sh);
+        free(names);
+        free(buf);
+    }
+    bp_table_free(&t);
+    bp_flexmodes_free(m);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_BADINPUT;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "run"))
+        return cmd_run(argc - 2, argv + 2);
+    if (!strcmp(cmd, "modes"))
+        return cmd_modes(argc - 2, argv + 2);
+    if (!strcmp(cmd, "keys")) {
+        bp_case_print_keys(stdout, argc > 2 && !strcmp(argv[2], "--markdown"));
+        return 0;
+    }
+    if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+        usage(stdout);
+        return 0;
+    }
+    fprintf(stderr, "bpsim: unknown command '%s'\n", cmd);
+    usage(stderr);
+    return EXIT_BADINPUT;
+}

@@ -1,0 +1,29 @@
+/* model.c - model factory and the parts every model shares (model.h). */
+#include "bpsim/model.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    switch (c->type) {
+    case BP_MODEL_LINEAR:
+        return bp_linear_create(c, out, err, errlen);
+    default:
+        snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
+                 "(available: linear)", bp_model_name(c->type));
+        return 2;
+    }
+}
+
+void bp_model_free(bp_model *m)
+{
+    if (!m)
+        return;
+    if (m->destroy)
+        m->destroy(m);
+    bp_jacpattern_free(&m->pattern);
+    free(m->y0);
+    free(m);
+}

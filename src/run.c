@@ -1,0 +1,351 @@
+/* run.c - the run loop shared by every model (run.h).
+ *
+ * Events are the output grid t_i = i dt (computed, not accumulated) and the snapshot
+ * times, merged in order.  Between events CVODE advances in CV_NORMAL mode with its stop
+ * time set to the next breakpoint (or t_end), so no step ever crosses a discontinuity of
+ * the RHS; at a breakpoint the model updates itself (at_break) and CVODE is re-initialised
+ * from the state reached.  CVodeSetStopTime is set again after each stop (SUNDIALS 6.4
+ * clears it when reached).  Nothing is written until the whole run has succeeded. */
+#include "bpsim/run.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+typedef struct {
+    double t;
+    int is_output, snapshot; /* snapshot: index + 1, 0 if none */
+} event;
+
+static int cmp_event(const void *a, const void *b)
+{
+    double x = ((const event *)a)->t, y = ((const event *)b)->t;
+    return (x > y) - (x < y);
+}
+
+static event *build_events(const bp_case *c, long *n_out)
+{
+    long n = (long)floor(c->t_end_s / c->dt_s + 1e-9) + 1;
+    int add_end = fabs((n - 1) * c->dt_s - c->t_end_s) > 1e-9 * c->t_end_s;
+    long total = n + add_end + c->n_snapshots;
+    event *ev = calloc((size_t)total, sizeof *ev);
+    if (!ev)
+        return NULL;
+    long k = 0;
+    for (long i = 0; i < n; ++i)
+        ev[k++] = (event){.t = i * c->dt_s, .is_output = 1};
+    if (add_end)
+        ev[k++] = (event){.t = c->t_end_s, .is_output = 1};
+    for (int i = 0; i < c->n_snapshots; ++i)
+        ev[k++] = (event){.t = c->snapshots_s[i], .snapshot = i + 1};
+    qsort(ev, (size_t)k, sizeof *ev, cmp_event);
+    /* merge events at the same time (within round-off of the grid) */
+    long m = 0;
+    for (long i = 0; i < k; ++i) {
+        if (m && fabs(ev[i].t - ev[m - 1].t) <= 1e-12 * fmax(1.0, ev[i].t)) {
+            ev[m - 1].is_output |= ev[i].is_output;
+            if (ev[i].snapshot) ev[m - 1].snapshot = ev[i].snapshot;
+            continue;
+        }
+        ev[m++] = ev[i];
+    }
+    *n_out = m;
+    return ev;
+}
+
+static int snapshot_columns(const bp_case *c, bp_table *t)
+{
+    int nc = 1 + c->n_snapshots;
+    char **names = calloc((size_t)nc, sizeof(char *));
+    if (!names)
+        return -1;
+    char buf[64];
+    names[0] = strdup("x_m");
+    for (int i = 0; i < c->n_snapshots; ++i) {
+        snprintf(buf, sizeof buf, "w_m_at_%gs", c->snapshots_s[i]);
+        names[i + 1] = strdup(buf);
+    }
+    int rc = bp_table_init(t, nc, (const char *const *)names);
+    for (int i = 0; i < nc; ++i)
+        free(names[i]);
+    free(names);
+    return rc;
+}
+
+/* Fill column `col` of the snapshot table with w(x) at time t. */
+static int take_snapshot(const bp_case *c, bp_model *m, double t, const double *y, int col,
+                         bp_run_result *r)
+{
+    int np = c->shape_points;
+    double *x = calloc((size_t)np, sizeof(double)), *w = calloc((size_t)np, sizeof(double));
+    if (!x || !w) {
+        free(x);
+        free(w);
+        return -1;
+    }
+    for (int i = 0; i < np; ++i)
+        x[i] = c->length_m * i / (np - 1);
+    double yp = 0.0;
+    m->shape(m, t, y, np, x, w, &yp);
+    for (int i = 0; i < np; ++i)
+        r->snapshots.data[(long)i * r->snapshots.ncols + col] = w[i];
+    /* last row: the pendulum mass at x = lb + lc (the cable is the segment to it) */
+    r->snapshots.data[(long)np * r->snapshots.ncols + col] = yp;
+    free(x);
+    free(w);
+    return 0;
+}
+
+int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    double t_start = now_s();
+    int n = m->layout.n, rc = 0;
+    long n_ev = 0;
+    event *ev = build_events(c, &n_ev);
+    double *y = malloc((size_t)n * sizeof(double));
+    double *row = malloc((size_t)m->ncols * sizeof(double));
+    if (!ev || !y || !row || bp_table_init(&r->history, m->ncols, m->cols)) {
+        rc = -1;
+        goto done;
+    }
+    if (c->n_snapshots) {
+        if (snapshot_columns(c, &r->snapshots)) { rc = -1; goto done; }
+        double *zero = calloc((size_t)r->snapshots.ncols, sizeof(double));
+        if (!zero) { rc = -1; goto done; }
+        for (int i = 0; i <= c->shape_points; ++i) {
+            zero[0] = i < c->shape_points ? c->length_m * i / (c->shape_points - 1)
+                                          : c->length_m + c->cable_length_m;
+            if (bp_table_add_row(&r->snapshots, zero)) { free(zero); rc = -1; goto done; }
+        }
+        free(zero);
+    }
+    memcpy(y, m->y0, (size_t)n * sizeof(double));
+
+    if (c->method == BP_METHOD_EXACT) {
+        if (!m->exact_state) {
+            snprintf(err, errlen, "solver.method = exact: model %s has no closed form", m->name);
+            rc = 2;
+            goto done;
+        }
+        r->exact = 1;
+        int nb = 0;
+        for (long i = 0; i < n_ev; ++i) {
+            /* at a breakpoint the closed form already gives the post-break state */
+            if (m->exact_state(m, ev[i].t, y)) {
+                snprintf(err, errlen, "exact solution not available for this case "
+                         "(resonant forcing or damping ratio >= 1): use solver.method = bdf");
+                rc = 3;
+                goto done;
+            }
+            for (; nb < m->n_breaks && ev[i].t >= m->breaks_s[nb]; ++nb)
+                if (m->at_break)   /* let the model switch its output formulas at t_s */
+                    m->at_break(m, nb, m->breaks_s[nb], y);
+            if (ev[i].is_output) {
+                m->output(m, ev[i].t, y, row);
+                if (bp_table_add_row(&r->history, row)) { rc = -1; goto done; }
+            }
+            if (ev[i].snapshot && take_snapshot(c, m, ev[i].t, y, ev[i].snapshot, r)) {
+                rc = -1;
+                goto done;
+            }
+        }
+        r->stats.linear_solver = "none";
+        goto done;
+    }
+
+    bp_solver_opts opts = bp_solver_opts_from_case(c);
+    bp_solver *s = NULL;
+    if ((rc = bp_solver_create(&m->ode, &opts, 0.0, y, &s, err, errlen))) {
+        rc = 3;
+        goto done;
+    }
+    int next_break = 0;
+    double t = 0.0;
+    double stop = next_break < m->n_breaks ? m->breaks_s[next_break] : c->t_end_s;
+    bp_solver_set_stop(s, stop);
+    for (long i = 0; i < n_ev && !rc; ++i) {
+        double target = ev[i].t;
+        /* cross every breakpoint at or before the target */
+        while (next_break < m->n_breaks && m->breaks_s[next_break] <= target) {
+            double tb = m->breaks_s[next_break];
+            if (tb > t && bp_solver_advance(s, tb, 0, &t, y, err, errlen)) {
+                rc = 3;
+                break;
+            }
+            t = tb;
+            if (m->at_break && m->at_break(m, next_break, tb, y)) {
+                snprintf(err, errlen, "model failed at breakpoint t = %g s", tb);
+                rc = 3;
+                break;
+            }
+            bp_solver_reinit(s, tb, y);
+            ++next_break;
+            stop = next_break < m->n_breaks ? m->breaks_s[next_break] : c->t_end_s;
+            bp_solver_set_stop(s, stop);
+        }
+        if (rc)
+            break;
+        if (target > t) {
+            if (bp_solver_advance(s, target, 0, &t, y, err, errlen)) {
+                rc = 3;
+                break;
+            }
+        }
+        for (int k = 0; k < n; ++k)
+            if (!isfinite(y[k])) {
+                snprintf(err, errlen, "the solution became non-finite at t = %g s (state %d); "
+                         "hint: check the case parameters or tighten solver.rtol", t, k);
+                rc = 3;
+                break;
+            }
+        if (rc)
+            break;
+        if (ev[i].is_output) {
+            m->output(m, target, y, row);
+            if (bp_table_add_row(&r->history, row)) { rc = -1; break; }
+        }
+        if (ev[i].snapshot && take_snapshot(c, m, target, y, ev[i].snapshot, r)) {
+            rc = -1;
+            break;
+        }
+    }
+    bp_solver_get_stats(s, &r->stats);
+    bp_solver_free(s);
+done:
+    r->wall_s = now_s() - t_start;
+    free(ev);
+    free(y);
+    free(row);
+    return rc;
+}
+
+void bp_run_result_free(bp_run_result *r)
+{
+    bp_table_free(&r->history);
+    bp_table_free(&r->snapshots);
+}
+
+void bp_run_peak(const bp_table *t, int col, double *max_abs, double *t_at)
+{
+    *max_abs = 0.0;
+    *t_at = 0.0;
+    for (long i = 0; i < t->nrows; ++i) {
+        double v = fabs(bp_table_at(t, i, col));
+        if (v > *max_abs) {
+            *max_abs = v;
+            *t_at = bp_table_at(t, i, 0);
+        }
+    }
+}
+
+static void echo_to_json(void *user, const char *section, const char *key, const char *value)
+{
+    cJSON *root = user;
+    cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, section);
+    if (!sec)
+        sec = cJSON_AddObjectToObject(root, section);
+    char *end;
+    double v = strtod(value, &end);
+    if (*value && !*end && isfinite(v))
+        cJSON_AddNumberToObject(sec, key, v);
+    else
+        cJSON_AddStringToObject(sec, key, value);
+}
+
+static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_result *r)
+{
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "bpsim", "0.1");
+    cJSON_AddStringToObject(root, "case_file", c->path);
+    cJSON_AddStringToObject(root, "case_name", c->name);
+    cJSON_AddStringToObject(root, "model", m->name);
+    bp_case_echo(c, echo_to_json, cJSON_AddObjectToObject(root, "case"));
+    cJSON *d = cJSON_AddObjectToObject(root, "derived");
+    cJSON_AddNumberToObject(d, "omega_o_rad_s", bp_case_omega_o(c));
+    cJSON_AddNumberToObject(d, "kappa_o", bp_case_kappa_o(c));
+    if (isfinite(bp_case_mu_r(c)))
+        cJSON_AddNumberToObject(d, "mu_r", bp_case_mu_r(c));
+    else
+        cJSON_AddStringToObject(d, "mu_r", "inf (no pendulum)");
+    if (m->flex) {
+        cJSON *arr = cJSON_AddArrayToObject(root, "flex_modes");
+        for (int j = 0; j < m->flex->n; ++j) {
+            cJSON *o = cJSON_CreateObject();
+            cJSON_AddNumberToObject(o, "mode", j + 1);
+            cJSON_AddNumberToObject(o, "omega_rad_s", m->flex->omega_rad_s[j]);
+            cJSON_AddNumberToObject(o, "w_tilde", m->flex->w_tilde[j]);
+            cJSON_AddNumberToObject(o, "Njj_kg", m->flex->Njj_kg[j]);
+            cJSON_AddNumberToObject(o, "Nbj_kg", c->paper_nb ? m->flex->Nbj_paper_kg[j]
+                                                             : m->flex->Nbj_kg[j]);
+            cJSON_AddItemToArray(arr, o);
+        }
+    }
+    cJSON *peaks = cJSON_AddObjectToObject(root, "peaks");
+    for (int col = 1; col < r->history.ncols; ++col) {
+        double v, t;
+        bp_run_peak(&r->history, col, &v, &t);
+        cJSON *o = cJSON_AddObjectToObject(peaks, r->history.names[col]);
+        cJSON_AddNumberToObject(o, "max_abs", v);
+        cJSON_AddNumberToObject(o, "t_s", t);
+    }
+    cJSON *s = cJSON_AddObjectToObject(root, "solver");
+    cJSON_AddStringToObject(s, "method", r->exact ? "exact" : bp_method_name(c->method));
+    cJSON_AddStringToObject(s, "linear_solver",
+                            r->stats.linear_solver ? r->stats.linear_solver : "none");
+    cJSON_AddNumberToObject(s, "rtol", c->rtol);
+    cJSON_AddNumberToObject(s, "atol", c->atol);
+    cJSON_AddNumberToObject(s, "states", m->layout.n);
+    cJSON_AddNumberToObject(s, "steps", (double)r->stats.steps);
+    cJSON_AddNumberToObject(s, "rhs_evals", (double)r->stats.rhs_evals);
+    cJSON_AddNumberToObject(s, "jac_evals", (double)r->stats.jac_evals);
+    cJSON_AddNumberToObject(s, "lin_setups", (double)r->stats.lin_setups);
+    cJSON_AddNumberToObject(s, "nonlin_iters", (double)r->stats.nonlin_iters);
+    cJSON_AddNumberToObject(s, "nonlin_conv_fails", (double)r->stats.nonlin_conv_fails);
+    cJSON_AddNumberToObject(s, "err_test_fails", (double)r->stats.err_test_fails);
+    cJSON_AddNumberToObject(s, "reinits", (double)r->stats.reinits);
+    cJSON_AddNumberToObject(root, "wall_time_s", r->wall_s);
+    return root;
+}
+
+int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
+                 const char *dir, char *err, size_t errlen)
+{
+    if (bp_mkdir_p(dir, err, errlen))
+        return -1;
+    bp_outset o = {0};
+    const char *p = bp_outset_add(&o, dir, "history.csv");
+    if (bp_table_write_csv(&r->history, p, err, errlen))
+        goto fail;
+    if (c->n_snapshots) {
+        p = bp_outset_add(&o, dir, "snapshots.csv");
+        if (bp_table_write_csv(&r->snapshots, p, err, errlen))
+            goto fail;
+    }
+    p = bp_outset_add(&o, dir, "summary.json");
+    cJSON *root = summary_json(c, m, r);
+    char *text = root ? cJSON_Print(root) : NULL;
+    cJSON_Delete(root);
+    FILE *fp = text ? fopen(p, "w") : NULL;
+    int bad = !fp || fputs(text, fp) == EOF || fputc('\n', fp) == EOF;
+    if (fp && fclose(fp)) bad = 1;
+    free(text);
+    if (bad) {
+        snprintf(err, errlen, "cannot write %s", p);
+        goto fail;
+    }
+    return bp_outset_commit(&o, err, errlen);
+fail:
+    bp_outset_abort(&o);
+    return -1;
+}
