@@ -1,0 +1,122 @@
+#!/bin/sh
+# test_cli.sh - the command line as users meet it: every class of bad input gives its own
+# message (file:line, key, value, allowed range) and exit 2; a solver failure exits 3 with
+# the CVODE flag, the time reached and a hint, and leaves no output; an unwritable output
+# directory exits 4; the public CSV headers are exactly the documented ones.
+set -u
+BPSIM=${BPSIM:-build/bpsim}
+tmp=$(mktemp -d)
+trap 'chmod -R u+w "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT
+fail=0; n=0
+
+ok()   { n=$((n+1)); echo "  ok   $1"; }
+bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
+
+# expect CODE "PATTERN" DESCRIPTION -- command...
+expect() {
+  code=$1; pat=$2; what=$3; shift 4
+  "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  if [ "$rc" -ne "$code" ]; then bad "$what: exit $rc, want $code ($(head -c 300 "$tmp/err"))"; return; fi
+  if [ -n "$pat" ] && ! grep -q -- "$pat" "$tmp/err"; then
+    bad "$what: stderr lacks '$pat': $(head -c 300 "$tmp/err")"; return
+  fi
+  ok "$what (exit $code)"
+}
+
+good="$tmp/good.ini"
+cat > "$good" <<'EOF'
+[beam]
+EI_Nm2 = 57.4
+length_m = 5
+mass_per_length_kg_m = 0.7
+[pendulum]
+mass_kg = 0.07
+length_m = 5
+[base]
+amplitude_m = 0.01
+frequency_hz = 0.4
+decay_1_s = 0.3
+[solver]
+t_end_s = 1
+[output]
+dt_s = 0.1
+EOF
+
+# case file variants: sed expression -> expected message
+mk() { sed "$1" "$good" > "$tmp/c.ini"; }
+
+mk '/^EI_Nm2/d'
+expect 2 "beam.EI_Nm2: missing required key" "missing key" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^length_m = 5$/lenght_m = 5/;2,4!b'
+mk '3s/length_m/lenght_m/'
+expect 2 "c.ini:3: beam.lenght_m = 5: unknown key" "unknown key" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk '1s/.*/[beem]/'
+expect 2 "unknown section \[beem\]" "unknown section" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^EI_Nm2 = 57.4/EI_Nm2 = -57.4/'
+expect 2 "c.ini:2: beam.EI_Nm2 = -57.4: out of range (allowed: (0, 1e+12] N m^2)" "negative value" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^mass_kg = 0.07/mass_kg = 0/'
+expect 2 "c.ini:6: pendulum.mass_kg = 0: out of range" "zero value" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^amplitude_m = 0.01/amplitude_m = nan/'
+expect 2 "base.amplitude_m = nan: not a finite number" "NaN value" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^frequency_hz = 0.4/frequency_hz = 0.4Hz/'
+expect 2 "base.frequency_hz = 0.4Hz: not a finite number (allowed: (0, 10000] Hz)" "malformed number" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^t_end_s = 1/t_end_s = 1\nt_end_s = 2/'
+expect 2 "key given twice (first at line" "duplicate key" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^\[solver\]/[solver]\nmethod = rk4/'
+expect 2 "solver.method = rk4: unknown value (allowed: bdf | adams | exact)" "bad enum" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^\[solver\]/[solver]\nmax_steps = 2.5/'
+expect 2 "solver.max_steps = 2.5: not an integer" "non-integer" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^dt_s = 0.1/dt_s = 5/'
+expect 2 "output.dt_s = 5: must not exceed solver.t_end_s" "inconsistent keys" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+mk 's/^length_m = 5$/this is not ini/'
+expect 2 "c.ini:3: malformed line" "malformed line" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+expect 2 "cannot read the case file" "unreadable file" -- "$BPSIM" run "$tmp/nonexistent.ini" -o "$tmp/o"
+expect 2 "expected --set section.key=value" "bad --set syntax" -- "$BPSIM" run "$good" --set beamEI=3 -o "$tmp/o"
+expect 2 "\-\-set: beam.EJ = 3: unknown key" "bad --set key" -- "$BPSIM" run "$good" --set beam.EJ=3 -o "$tmp/o"
+expect 2 "\-\-set: beam.EI_Nm2 = abc: not a finite number" "bad --set value" -- "$BPSIM" run "$good" --set beam.EI_Nm2=abc -o "$tmp/o"
+expect 2 "unknown option" "unknown option" -- "$BPSIM" run "$good" --frobnicate
+expect 2 "unknown command" "unknown command" -- "$BPSIM" frobnicate
+printf '[beam]\nkappa_o = 1.98\nmu_r = 50\n[base]\namplitude_m = 0.01\nfrequency_hz = 0.4\n' > "$tmp/nd.ini"
+expect 2 "only accepted by .bpsim modes." "nondimensional form refused by run" -- "$BPSIM" run "$tmp/nd.ini" -o "$tmp/o"
+expect 0 "" "nondimensional form accepted by modes" -- "$BPSIM" modes "$tmp/nd.ini" --modes 2
+grep -q "0.808056" "$tmp/out" && ok "nondimensional modes give w1 = 0.8081" || bad "nd modes output"
+[ -e "$tmp/o" ] && bad "a refused case left output behind" || ok "refused cases wrote nothing"
+
+# --set overrides a file value
+expect 0 "" "--set overrides" -- "$BPSIM" run "$good" --set solver.t_end_s=0.5 -o "$tmp/set"
+rows=$(wc -l < "$tmp/set/history.csv")
+[ "$rows" -eq 7 ] && ok "--set solver.t_end_s=0.5 gives 6 rows + header" || bad "--set: $rows lines"
+
+# solver failure: exit 3, flag, time and hint, nothing written
+expect 3 "CV_TOO_MUCH_WORK at t = " "solver failure (max_steps)" -- "$BPSIM" run "$good" --set solver.max_steps=5 -o "$tmp/fail"
+grep -q "hint: raise solver.max_steps" "$tmp/err" && ok "solver failure gives a hint" || bad "no hint"
+[ -e "$tmp/fail/history.csv" ] && bad "failed run left history.csv" || ok "failed run left no history.csv"
+
+# unwritable output directory: exit 4 and no partial files (skipped as root: root may write)
+mkdir -p "$tmp/ro"; chmod 555 "$tmp/ro"
+if [ "$(id -u)" -ne 0 ]; then
+  expect 4 "cannot" "read-only output directory" -- "$BPSIM" run "$good" -o "$tmp/ro/x"
+else
+  printf 'x' > "$tmp/file"
+  expect 4 "not a directory" "output path is a file" -- "$BPSIM" run "$good" -o "$tmp/file"
+fi
+
+# public headers
+expect 0 "" "good run" -- "$BPSIM" run "$good" -o "$tmp/run"
+h=$(head -1 "$tmp/run/history.csv")
+[ "$h" = "t_s,base_m,wL_m,wL_rel_m,yp_m,phi_rad,dwL_dt_m_s,Q_N" ] && ok "history.csv header" || bad "history header: $h"
+python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); assert d['peaks']['wL_m']['max_abs']>0 and 'steps' in d['solver']" \
+  && ok "summary.json has peaks and solver statistics" || bad "summary.json"
+ls -a "$tmp/run" | grep -q '\.tmp\.' && bad "temporary files left" || ok "no temporary files left"
+expect 0 "" "modes -o" -- "$BPSIM" modes "$good" --modes 3 -o "$tmp/modes"
+h=$(head -1 "$tmp/modes/modes.csv")
+[ "$h" = "mode,omega_rad_s,w_tilde,kappa_over_pi,wL_over_wmx,log10_yp_over_wmx,Njj,Nbj" ] && ok "modes.csv header" || bad "modes header: $h"
+[ "$(head -1 "$tmp/modes/shapes.csv")" = "x_m,psi_1,psi_2,psi_3" ] && ok "shapes.csv header" || bad "shapes header"
+expect 0 "" "modes sweep" -- "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 2 -o "$tmp/sw"
+[ "$(head -1 "$tmp/sw/modes_sweep.csv")" = "kappa_o,mu_r,w_tilde_1,kappa_over_pi_1,wL_over_wmx_1,log10_yp_over_wmx_1,w_tilde_2,kappa_over_pi_2,wL_over_wmx_2,log10_yp_over_wmx_2" ] \
+  && ok "modes_sweep.csv header" || bad "modes_sweep header: $(head -1 "$tmp/sw/modes_sweep.csv")"
+[ "$(wc -l < "$tmp/sw/modes_sweep.csv")" -eq 9 ] && ok "8 sweep rows" || bad "sweep rows"
+expect 2 "expected A:B:N" "bad --kappa-o" -- "$BPSIM" modes --kappa-o 1:2 --mu-r 5
+
+echo "cli: $n checks, $fail failed"
+[ "$fail" -eq 0 ]
