@@ -1,0 +1,107 @@
+#!/bin/sh
+# plot-all.sh OUT - PNG analogues of the paper's figures from the CSVs under OUT
+# (the layout `make run` writes).  Each plot is made only when its data exist.
+#   OUT/modes-fig2/shapes.csv            -> fig2_mode_shapes.png       (paper Fig. 2)
+#   OUT/modes-fig3-mu{50,5}/modes_sweep  -> fig3_modes_vs_kappa_o.png  (paper Fig. 3)
+#   OUT/paper/history.csv                -> fig4_beam_pendulum.png     (paper Fig. 4)
+#   OUT/lone-beam/history.csv            -> fig5_lone_beam.png         (paper Fig. 5)
+#   OUT/paper/snapshots.csv              -> fig6_snapshots.png         (paper Fig. 6)
+set -eu
+out=${1:-out}
+command -v gnuplot >/dev/null 2>&1 || { echo "plot-all: gnuplot not found (make deps)"; exit 1; }
+made=""
+
+if [ -f "$out/modes-fig2/shapes.csv" ]; then
+  gnuplot <<EOF
+set terminal pngcairo size 1200,500 font ",10" noenhanced
+set output "$out/modes-fig2/fig2_mode_shapes.png"
+set datafile separator ","
+set multiplot layout 1,3 title "Paper Fig. 2: beam-pendulum modes (mu_r = 50, kappa_o = 1.98); x/lb from the clamp, last point = pendulum mass"
+do for [j=1:3] {
+  set title sprintf("mode %d", j)
+  set xlabel "psi (max |psi| on the beam = 1)"
+  set ylabel "x / lb"
+  set grid
+  set xrange [-1.6:1.6]
+  plot "$out/modes-fig2/shapes.csv" every ::1 using (column(j+1)):(column(1)) with linespoints pt 7 ps 0.3 notitle
+}
+unset multiplot
+EOF
+  made="$made $out/modes-fig2/fig2_mode_shapes.png"
+fi
+
+if [ -f "$out/modes-fig3-mu50/modes_sweep.csv" ] && [ -f "$out/modes-fig3-mu5/modes_sweep.csv" ]; then
+  gnuplot <<EOF
+set terminal pngcairo size 1200,1400 font ",10" noenhanced
+set output "$out/fig3_modes_vs_kappa_o.png"
+set datafile separator ","
+set key autotitle columnhead
+set multiplot layout 4,2 title "Paper Fig. 3: nondimensional modal variables against kappa_o (left mu_r = 50, right mu_r = 5)"
+labels = "w_tilde kappa/pi wL/w_mx log10(yp/w_mx)"
+do for [q=0:3] {
+  do for [d in "mu50 mu5"] {
+    set title word(labels, q+1) . " (" . d . ")"
+    set xlabel "kappa_o"
+    set grid
+    if (q == 0) { set logscale y; set yrange [0.1:100] } else { unset logscale y; set autoscale y }
+    f = "$out/modes-fig3-" . d . "/modes_sweep.csv"
+    plot f using 1:(column(3+q)) with lines lw 2 title "mode 1", \
+         f using 1:(column(7+q)) with lines lw 2 dt 2 title "mode 2", \
+         f using 1:(column(11+q)) with lines lw 2 dt 4 title "mode 3"
+  }
+}
+unset multiplot
+EOF
+  made="$made $out/fig3_modes_vs_kappa_o.png"
+fi
+
+plot_history() { # dir png title with_pendulum
+  gnuplot <<EOF
+set terminal pngcairo size 1000,1100 font ",10" noenhanced
+set output "$1/$2"
+set datafile separator ","
+set multiplot layout $([ "$4" = 1 ] && echo 4 || echo 3),1 title "$3"
+set grid
+set xlabel "t (s)"
+set ylabel "cm"
+set title "base displacement f"
+plot "$1/history.csv" every ::1 using 1:(100*\$2) with lines lw 1.5 notitle
+set title "tip displacement wL (absolute)"
+plot "$1/history.csv" every ::1 using 1:(100*\$3) with lines lw 1.5 notitle
+if ($4 == 1) {
+  set title "pendulum mass yp = lc phi"
+  plot "$1/history.csv" every ::1 using 1:(100*\$5) with lines lw 1.5 notitle
+}
+set title "tip velocity dwL/dt"
+set ylabel "cm/s"
+plot "$1/history.csv" every ::1 using 1:(100*\$7) with lines lw 1.5 notitle
+unset multiplot
+EOF
+  made="$made $1/$2"
+}
+[ -f "$out/paper/history.csv" ] && plot_history "$out/paper" fig4_beam_pendulum.png \
+  "Paper Fig. 4: beam with pendulum, a_b = 1 cm" 1
+[ -f "$out/lone-beam/history.csv" ] && plot_history "$out/lone-beam" fig5_lone_beam.png \
+  "Paper Fig. 5: lone beam, a_b = 1 cm" 0
+
+if [ -f "$out/paper/snapshots.csv" ]; then
+  ncols=$(head -1 "$out/paper/snapshots.csv" | tr ',' '\n' | wc -l)
+  titles=$(head -1 "$out/paper/snapshots.csv" | tr ',' ' ' | sed 's/w_m_at_//g')
+  gnuplot <<EOF
+set terminal pngcairo size 1500,900 font ",9" noenhanced
+set output "$out/paper/fig6_snapshots.png"
+set datafile separator ","
+set multiplot layout 3,5 title "Paper Fig. 6: snapshots of beam (x <= lb) and pendulum (last point: the mass at x = lb + lc), w in cm"
+set grid
+set xrange [-20:20]
+set yrange [0:10]
+set ylabel "x (m)"
+do for [k=2:$ncols] {
+  set title sprintf("t = %s", word("$titles", k))
+  plot "$out/paper/snapshots.csv" every ::1 using (100*column(k)):1 with linespoints pt 7 ps 0.3 lw 1.5 notitle
+}
+unset multiplot
+EOF
+  made="$made $out/paper/fig6_snapshots.png"
+fi
+echo "plot-all: wrote$made"
