@@ -228,8 +228,10 @@ static void range_text(const key_def *k, char *buf, size_t len)
         char hi[32];
         if (isinf(k->hi)) snprintf(hi, sizeof hi, "inf");
         else snprintf(hi, sizeof hi, "%g", k->hi);
-        snprintf(buf, len, "%s%g, %s%s %s%s", k->lo_open ? "(" : "[", k->lo, hi,
-                 (k->hi_open || isinf(k->hi)) && !k->allow_inf ? ")" : "]", k->unit,
+        int unitless = !strcmp(k->unit, "-");
+        snprintf(buf, len, "%s%g, %s%s%s%s%s", k->lo_open ? "(" : "[", k->lo, hi,
+                 (k->hi_open || isinf(k->hi)) && !k->allow_inf ? ")" : "]",
+                 unitless ? "" : " ", unitless ? "" : k->unit,
                  k->type == K_LIST ? ", comma-separated" : "");
     }
 }
@@ -669,6 +671,16 @@ const char *bp_model_name(bp_model_type t) { return model_names[t]; }
 const char *bp_method_name(bp_method m) { return method_names[m]; }
 const char *bp_linsolver_name(bp_linsolver l) { return ls_names[l]; }
 
+/* Markdown table cell: '|' must be escaped. */
+static void md_cell(FILE *out, const char *text)
+{
+    for (; *text; ++text) {
+        if (*text == '|')
+            fputc('\\', out);
+        fputc(*text, out);
+    }
+}
+
 void bp_case_print_keys(FILE *out, int markdown)
 {
     const char *sec = "";
@@ -700,8 +712,11 @@ void bp_case_print_keys(FILE *out, int markdown)
         default: snprintf(def, sizeof def, "(none)"); break;
         }
         if (markdown) {
-            fprintf(out, "| `%s.%s` | %s | %s | %s | %s |\n", k->section, k->key, k->help,
-                    k->unit, def, range);
+            fprintf(out, "| `%s.%s` | ", k->section, k->key);
+            md_cell(out, k->help);
+            fprintf(out, " | %s | %s | ", k->unit, def);
+            md_cell(out, range);
+            fprintf(out, " |\n");
         } else {
             if (strcmp(sec, k->section)) {
                 fprintf(out, "[%s]\n", k->section);

@@ -1,0 +1,147 @@
+/* test_fe_vs_modal.c - the modal beam-pendulum model against the independent finite-
+ * element model of tests/support/fe_beam.c (Hermite cubics, consistent mass, pendulum
+ * spring mp g/lc, Newmark + Richardson in time, no modal superposition).
+ *
+ * 1. Frequencies: FE with 120 elements against the closed-form roots, 1e-5 relative
+ *    (Hermite cubics converge like h^4; measured errors are ~1e-9).
+ * 2. The N_bj question of DESIGN.md §3, decided by the FE transient (paper case, comoving
+ *    start, 0-20 s).  Measured on this machine (max over t of |modal - FE| / max|FE|):
+ *        corrected N_bj = mb int psi + mp Y_j :  wL 1.9e-5,  yp 6.0e-7
+ *        Eq. (16) as printed (mb int psi)     :  wL 1.7e-1,  yp 2.0e-1
+ *    The printed projection treats the pendulum mass as if it did not move with the base:
+ *    it misses 17-20 % of the response.  The test asserts the corrected form
+ *    within 1e-3 (10 modes + static correction) and the printed one off by more than 10%.
+ * 3. The impulsive "rest" start (Eq. 18) against the time-exact FE solution: the pendulum
+ *    (dominated by the first dyad) within 1e-3 (measured 1.3e-5); the tip, where the
+ *    impulsive start leaves every mode ringing, within 1e-2 (measured 2.1e-3). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "bpsim/case.h"
+#include "bpsim/flexmodes.h"
+#include "bpsim/model.h"
+#include "bpsim/run.h"
+#include "support/check.h"
+#include "support/fe_beam.h"
+
+#define NT 201   /* every 0.1 s over 0..20 s */
+
+static bp_case paper_case(int paper_nb, bp_initial_state init)
+{
+    bp_case c;
+    bp_case_defaults(&c);
+    c.EI_Nm2 = 57.4;
+    c.length_m = 5.0;
+    c.mass_per_length_kg_m = 0.7;
+    c.mass_kg = 0.07;
+    c.cable_length_m = 5.0;
+    c.amplitude_m = 0.01;
+    c.frequency_hz = 0.4;
+    c.decay_1_s = 0.3;
+    c.t_end_s = 20.0;
+    c.dt_s = 0.1;
+    c.method = BP_METHOD_EXACT;
+    c.paper_nb = paper_nb;
+    c.initial_state = init;
+    snprintf(c.path, sizeof c.path, "test");
+    return c;
+}
+
+/* max |modal - fe| / max |fe| for wL (col 2) and yp (col 4) */
+static void compare(const bp_case *c, const double *wl_fe, const double *yp_fe, double *e_wl,
+                    double *e_yp)
+{
+    bp_model *m;
+    bp_run_result r;
+    char err[256];
+    *e_wl = *e_yp = INFINITY;
+    if (bp_model_create(c, &m, err, sizeof err) || bp_run(c, m, &r, err, sizeof err)) {
+        printf("  modal run failed: %s\n", err);
+        return;
+    }
+    double ew = 0, ey = 0, sw = 0, sy = 0;
+    for (int i = 0; i < NT && i < r.history.nrows; ++i) {
+        ew = fmax(ew, fabs(bp_table_at(&r.history, i, 2) - wl_fe[i]));
+        ey = fmax(ey, fabs(bp_table_at(&r.history, i, 4) - yp_fe[i]));
+        sw = fmax(sw, fabs(wl_fe[i]));
+        sy = fmax(sy, fabs(yp_fe[i]));
+    }
+    *e_wl = ew / sw;
+    *e_yp = ey / sy;
+    bp_run_result_free(&r);
+    bp_model_free(m);
+}
+
+int main(void)
+{
+    bp_check_begin("fe_vs_modal");
+    const double wb = 2 * M_PI * 0.4;
+
+    /* 1. frequencies */
+    {
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 120};
+        fe_beam *fe;
+        double w_fe[6];
+        CHECK("fe create", fe_beam_create(&fp, &fe) == 0);
+        CHECK("fe modes", fe_beam_modes(fe, 6, w_fe, NULL) == 0);
+        bp_flex_params p = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1};
+        bp_flexmodes *m;
+        bp_flexmodes_create(&p, 6, &m);
+        for (int j = 0; j < 6; ++j)
+            CHECK_REL("FE frequency = closed-form root", w_fe[j], m->omega_rad_s[j], 1e-5);
+        bp_flexmodes_free(m);
+        fe_beam_free(fe);
+        fp.pendulum = 0;
+        fe_beam_create(&fp, &fe);
+        fe_beam_modes(fe, 4, w_fe, NULL);
+        p.pendulum = 0;
+        bp_flexmodes_create(&p, 4, &m);
+        for (int j = 0; j < 4; ++j)
+            CHECK_REL("FE lone-beam frequency = cantilever root", w_fe[j], m->omega_rad_s[j],
+                      1e-5);
+        bp_flexmodes_free(m);
+        fe_beam_free(fe);
+    }
+
+    double t[NT], wl[NT], yp[NT];
+    for (int i = 0; i < NT; ++i)
+        t[i] = 0.1 * i;
+
+    /* 2. N_bj decided by the FE transient (comoving) */
+    {
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 20};
+        fe_beam *fe;
+        fe_beam_create(&fp, &fe);
+        CHECK("fe transient (Newmark + Richardson)",
+              fe_beam_base_transient(fe, 0.01, wb, 0.3, 0, 1e-3, NT, t, wl, yp) == 0);
+        fe_beam_free(fe);
+        double ew, ey, pw, py;
+        bp_case c = paper_case(0, BP_INIT_COMOVING);
+        compare(&c, wl, yp, &ew, &ey);
+        c = paper_case(1, BP_INIT_COMOVING);
+        compare(&c, wl, yp, &pw, &py);
+        printf("  corrected N_bj: wL %.2e yp %.2e | printed Eq. (16): wL %.2e yp %.2e\n", ew, ey,
+               pw, py);
+        CHECK_ABS("corrected N_bj: wL matches FE (rel)", ew, 0.0, 1e-3);
+        CHECK_ABS("corrected N_bj: yp matches FE (rel)", ey, 0.0, 1e-3);
+        CHECK("printed Eq. (16) N_bj misses the FE response by > 10%", pw > 0.1 && py > 0.1);
+    }
+
+    /* 3. rest start against the time-exact FE solution */
+    {
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 40};
+        fe_beam *fe;
+        fe_beam_create(&fp, &fe);
+        CHECK("fe transient (modal, exact in time)",
+              fe_beam_base_transient_modal(fe, 0.01, wb, 0.3, 1, NT, t, wl, yp) == 0);
+        fe_beam_free(fe);
+        double ew, ey;
+        bp_case c = paper_case(0, BP_INIT_REST);
+        compare(&c, wl, yp, &ew, &ey);
+        printf("  rest start: wL %.2e yp %.2e\n", ew, ey);
+        CHECK_ABS("rest start: yp matches FE (rel)", ey, 0.0, 1e-3);
+        CHECK_ABS("rest start: wL matches FE (rel, high modes ring)", ew, 0.0, 1e-2);
+    }
+    return bp_check_end();
+}
