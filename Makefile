@@ -40,7 +40,7 @@ TEST_BIN  = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SH   = $(wildcard tests/test_*.sh)
 HDRS      = $(wildcard include/bpsim/*.h) $(wildcard tests/support/*.h)
 
-.PHONY: all deps run check test sanitize bench clean plots
+.PHONY: all deps run check test sanitize valgrind bench clean plots
 all: $(BIN) $(TEST_BIN)
 
 deps:
@@ -91,7 +91,18 @@ test: $(BIN) $(TEST_BIN)
 sanitize: deps
 	$(MAKE) --no-print-directory BUILD=build-san OPT="-O1 -g" \
 	  XCFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
-	  LDFLAGS="-fsanitize=address,undefined" test
+	  test
+
+# Every shipped case under valgrind (modes-* cases through `modes`, the others through `run`).
+valgrind: deps
+	$(MAKE) --no-print-directory $(BIN)
+	@command -v valgrind >/dev/null || { echo "valgrind not found"; exit 1; }
+	@set -e; for c in cases/*.ini; do \
+	  case $$c in cases/modes-*) cmd=modes;; *) cmd=run;; esac; \
+	  echo "== valgrind bpsim $$cmd $$c"; \
+	  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	    $(BIN) $$cmd $$c -o $(BUILD)/valgrind/$$(basename $$c .ini) >/dev/null; \
+	done; echo "bpsim: valgrind clean"
 
 clean:
 	rm -rf build build-san out

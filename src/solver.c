@@ -35,12 +35,23 @@ struct bp_solver {
     bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
 };
 
+/* CVodeGetReturnFlagName returns a malloc'ed string: copy it and free it. */
+static void flag_name(int flag, char *buf, size_t len)
+{
+    char *name = CVodeGetReturnFlagName(flag);
+    snprintf(buf, len, "%s", name ? name : "unknown flag");
+    free(name);
+}
+
 static int check_flag(int flag, const char *call, char *err, size_t errlen)
 {
     if (flag >= 0)
         return 0;
-    if (err)
-        snprintf(err, errlen, "%s failed: %s", call, CVodeGetReturnFlagName(flag));
+    if (err) {
+        char name[64];
+        flag_name(flag, name, sizeof name);
+        snprintf(err, errlen, "%s failed: %s", call, name);
+    }
     return flag;
 }
 
@@ -255,10 +266,12 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
     if (flag < 0) {
         double tcur = t;
         CVodeGetCurrentTime(s->cvode, &tcur);
-        if (err)
+        if (err) {
+            char name[64];
+            flag_name(flag, name, sizeof name);
             snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
-                     "hint: %s", CVodeGetReturnFlagName(flag), tcur, tout,
-                     failure_hint(flag));
+                     "hint: %s", name, tcur, tout, failure_hint(flag));
+        }
         return flag;
     }
     memcpy(y, N_VGetArrayPointer(s->y), (size_t)s->ode.n * sizeof(double));
