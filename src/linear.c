@@ -21,6 +21,7 @@
 
 #include "bpsim/base.h"
 #include "bpsim/exact.h"
+#include "bpsim/modalblock.h"
 #include "bpsim/model.h"
 
 static const char *const linear_cols[] = {"t_s",   "base_m",  "wL_m",       "wL_rel_m",
@@ -34,7 +35,7 @@ typedef struct {
     double mp_kg, lc_m, omega_o;
     int pendulum;
     bp_exact_osc *exact;   /* closed form of each mode (NULL if not available)          */
-    int jac_slot0;
+    bp_modalblock flex;    /* the flexural block of the state vector                  */
 } linear_impl;
 
 static int linear_rhs(double t, const double *y, double *ydot, void *user)
@@ -43,13 +44,7 @@ static int linear_rhs(double t, const double *y, double *ydot, void *user)
     linear_impl *L = m->impl;
     double f, fd;
     bp_base_eval(&L->base, t, &f, &fd, NULL);
-    int n = L->modes->n;
-    for (int j = 0; j < n; ++j) {
-        double w = L->modes->omega_rad_s[j], b = y[2 * j], v = y[2 * j + 1];
-        double cz = 2.0 * L->zeta * w;
-        ydot[2 * j] = v;
-        ydot[2 * j + 1] = -w * w * b - cz * v + L->nb_over_njj[j] * (w * w * f + cz * fd);
-    }
+    bp_modalblock_rhs(&L->flex, y, f, fd, ydot);
     return 0;
 }
 
@@ -58,25 +53,10 @@ static int linear_jac(double t, const double *y, double *slot, void *user)
     (void)t; (void)y;
     bp_model *m = user;
     linear_impl *L = m->impl;
-    for (int j = 0; j < L->modes->n; ++j) {
-        double w = L->modes->omega_rad_s[j];
-        slot[3 * j] = 1.0;                      /* d(b')/dv   */
-        slot[3 * j + 1] = -w * w;               /* d(v')/db   */
-        slot[3 * j + 2] = -2.0 * L->zeta * w;   /* d(v')/dv   */
-    }
-    for (int s = 3 * L->modes->n; s < m->pattern.nslots; ++s)
+    for (int s = 0; s < m->pattern.nslots; ++s)
         slot[s] = 0.0;                          /* explicit diagonal */
+    bp_modalblock_jac(&L->flex, slot);
     return 0;
-}
-
-/* Relative modal coordinates a_j, a_j' at (t, y): the static correction. */
-static void relative_coords(const linear_impl *L, double t, const double *y, int j,
-                            double *a, double *ad)
-{
-    double f, fd;
-    bp_base_eval(&L->base, t, &f, &fd, NULL);
-    *a = y[2 * j] - L->nb_over_njj[j] * f;
-    *ad = y[2 * j + 1] - L->nb_over_njj[j] * fd;
 }
 
 static int linear_output(bp_model *m, double t, const double *y, double *row)
@@ -88,7 +68,7 @@ static int linear_output(bp_model *m, double t, const double *y, double *row)
     double wL = f, yp = L->pendulum ? f : 0.0, dwL = fd;
     for (int j = 0; j < fm->n; ++j) {
         double a, ad;
-        relative_coords(L, t, y, j, &a, &ad);
+        bp_modalblock_rel(&L->flex, y, j, f, fd, &a, &ad);
         wL += a * fm->psi_tip[j];
         dwL += ad * fm->psi_tip[j];
         if (L->pendulum)
@@ -115,8 +95,8 @@ static int linear_shape(bp_model *m, double t, const double *y, int nx, const do
         w_m[i] = f;
     *yp_m = L->pendulum ? f : 0.0;
     for (int j = 0; j < L->modes->n; ++j) {
-        double a, ad;
-        relative_coords(L, t, y, j, &a, &ad);
+        double a;
+        bp_modalblock_rel(&L->flex, y, j, f, 0.0, &a, NULL);
         for (int i = 0; i < nx; ++i)
             w_m[i] += a * bp_flexmodes_psi(L->modes, j, x_m[i], 0);
         if (L->pendulum)
@@ -139,7 +119,7 @@ static int linear_exact(bp_model *m, double t, double *y)
     if (!L->exact)
         return -1;
     for (int j = 0; j < L->modes->n; ++j)
-        bp_exact_eval(&L->exact[j], t, &y[2 * j], &y[2 * j + 1]);
+        bp_exact_eval(&L->exact[j], t, &y[L->flex.off + 2 * j], &y[L->flex.off + 2 * j + 1]);
     return 0;
 }
 
@@ -178,6 +158,7 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
         return 2;
     }
     m->flex = L->modes;
+    bp_layout_init(&m->layout, n, 0, 0, 0, 0);
     L->pendulum = c->enabled;
     L->mp_kg = c->enabled ? c->mass_kg : 0.0;
     L->lc_m = c->cable_length_m;
@@ -200,29 +181,25 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
     for (int j = 0; j < n; ++j) {
         double nb = c->paper_nb ? L->modes->Nbj_paper_kg[j] : L->modes->Nbj_kg[j];
         L->nb_over_njj[j] = nb / L->modes->Njj_kg[j];
-        m->y0[2 * j] = 0.0;
-        m->y0[2 * j + 1] = c->initial_state == BP_INIT_COMOVING ? L->nb_over_njj[j] * fd0 : 0.0;
+        m->y0[bp_q(&m->layout, BP_BLK_FLEX, j)] = 0.0;
+        m->y0[bp_v(&m->layout, BP_BLK_FLEX, j)] =
+            c->initial_state == BP_INIT_COMOVING ? L->nb_over_njj[j] * fd0 : 0.0;
         double w = L->modes->omega_rad_s[j];
         if (!L->exact ||
             bp_exact_init(&L->exact[j], &true_base, w, L->zeta, L->nb_over_njj[j] * w * w,
-                          2.0 * L->zeta * w * L->nb_over_njj[j], m->y0[2 * j],
-                          m->y0[2 * j + 1])) {
+                          2.0 * L->zeta * w * L->nb_over_njj[j],
+                          m->y0[bp_q(&m->layout, BP_BLK_FLEX, j)],
+                          m->y0[bp_v(&m->layout, BP_BLK_FLEX, j)])) {
             free(L->exact);
             L->exact = NULL;
         }
     }
-    bp_layout_init(&m->layout, n, 0, 0, 0, 0);
-    if (bp_jacpattern_init(&m->pattern, m->layout.n)) {
+    bp_modalblock_init(&L->flex, &m->layout, BP_BLK_FLEX, L->modes->omega_rad_s,
+                       L->nb_over_njj, L->zeta);
+    if (bp_jacpattern_init(&m->pattern, m->layout.n) ||
+        bp_modalblock_pattern(&L->flex, &m->pattern)) {
         bp_model_free(m);
         return -1;
-    }
-    for (int j = 0; j < n; ++j) {
-        int q = bp_q(&m->layout, BP_BLK_FLEX, j), v = bp_v(&m->layout, BP_BLK_FLEX, j);
-        if (bp_jacpattern_add(&m->pattern, q, v) < 0 || bp_jacpattern_add(&m->pattern, v, q) < 0 ||
-            bp_jacpattern_add(&m->pattern, v, v) < 0) {
-            bp_model_free(m);
-            return -1;
-        }
     }
     if (bp_jacpattern_finalize(&m->pattern)) {
         bp_model_free(m);
