@@ -509,7 +509,10 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         {"beam", "mass_per_length_kg_m", c->mass_per_length_kg_m},
         {"pendulum", "length_m", c->cable_length_m},
     };
-    for (size_t i = 0; i < sizeof req / sizeof req[0]; ++i)
+    /* the cable model needs no beam; the axial model no bending stiffness */
+    size_t first_req = c->type == BP_MODEL_CABLE && !modes_only ? 3 :
+                       c->type == BP_MODEL_AXIAL && !modes_only ? 1 : 0;
+    for (size_t i = first_req; i < sizeof req / sizeof req[0]; ++i)
         if (!isfinite(req[i].val) && !(i == 0 && isfinite(c->kappa_o))) {
             char full[128];
             snprintf(full, sizeof full, "%s.%s", req[i].s, req[i].k);
@@ -541,7 +544,7 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         c->mass_kg = c->mass_per_length_kg_m * c->length_m / c->mu_r;
     }
     if (!isfinite(c->mass_kg)) c->mass_kg = 0.0;   /* lone beam without a mass given */
-    if (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2)) {
+    if (first_req == 0 && (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2))) {
         snprintf(v, sizeof v, "%g", c->EI_Nm2);
         set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
         return 2;

@@ -10,9 +10,13 @@ int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
     switch (c->type) {
     case BP_MODEL_LINEAR:
         return bp_linear_create(c, out, err, errlen);
+    case BP_MODEL_CABLE:
+        return bp_cable_create(c, out, err, errlen);
+    case BP_MODEL_AXIAL:
+        return bp_axial_create(c, out, err, errlen);
     default:
         snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
-                 "(available: linear)", bp_model_name(c->type));
+                 "(available: linear, cable, axial)", bp_model_name(c->type));
         return 2;
     }
 }

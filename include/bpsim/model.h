@@ -47,5 +47,9 @@ void bp_model_free(bp_model *m);
 
 /* The linear beam-pendulum model (linear.c). */
 int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+/* The prescribed-swing axial subsystems (swingmodels.c): cable + tip mass, and the
+ * coupled beam-cable extension. */
+int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 
 #endif
