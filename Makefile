@@ -72,6 +72,9 @@ run: deps
 	$(BIN) modes cases/modes-fig2.ini -o out/modes-fig2
 	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 50 --modes 3 -o out/modes-fig3-mu50
 	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 5 --modes 3 -o out/modes-fig3-mu5
+	$(BIN) run cases/cable-fig7.ini -o out/cable-fig7
+	$(BIN) run cases/cable-fig7.ini --set cable.paper_projection=true -o out/cable-fig7-paper
+	$(BIN) run cases/axial-fig9.ini -o out/axial-fig9
 	sh scripts/plot-all.sh out
 
 check: deps

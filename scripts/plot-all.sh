@@ -6,6 +6,9 @@
 #   OUT/paper/history.csv                -> fig4_beam_pendulum.png     (paper Fig. 4)
 #   OUT/lone-beam/history.csv            -> fig5_lone_beam.png         (paper Fig. 5)
 #   OUT/paper/snapshots.csv              -> fig6_snapshots.png         (paper Fig. 6)
+#   OUT/cable-fig7/history.csv           -> fig7_cable.png             (paper Fig. 7; with
+#   OUT/cable-fig7-paper/history.csv        the printed projection overlaid when present)
+#   OUT/axial-fig9/history.csv           -> fig9_axial.png             (paper Fig. 9)
 set -eu
 out=${1:-out}
 command -v gnuplot >/dev/null 2>&1 || { echo "plot-all: gnuplot not found (make deps)"; exit 1; }
@@ -103,5 +106,61 @@ do for [k=2:$ncols] {
 unset multiplot
 EOF
   made="$made $out/paper/fig6_snapshots.png"
+fi
+if [ -f "$out/cable-fig7/history.csv" ]; then
+  paper="$out/cable-fig7-paper/history.csv"
+  have_paper=0; [ -f "$paper" ] && have_paper=1
+  gnuplot <<EOF
+set terminal pngcairo size 1000,1100 font ",10" noenhanced
+set output "$out/cable-fig7/fig7_cable.png"
+set datafile separator ","
+set multiplot layout 4,1 title "Paper Fig. 7: cable with tip mass, prescribed swing phi_mx = 1 rad, 25 modes"
+set grid
+set xlabel "t (s)"
+set title "(a) cable stretch at the mass u_c(lc)"
+set ylabel "cm"
+plot "$out/cable-fig7/history.csv" every ::1 using 1:(100*\$3) with lines lw 1.2 title "corrected"
+set title "(b) acceleration of the mass d2u_c/dt2"
+set ylabel "m/s^2"
+plot "$out/cable-fig7/history.csv" every ::1 using 1:4 with lines lw 1 notitle
+set title "(c) incremental tension at the pivot dTc (25 modes)"
+set ylabel "N"
+if ($have_paper == 1) {
+  plot "$paper" every ::1 using 1:5 with lines lc rgb "#bbbbbb" title "printed projection (Eq. 26)", \
+       "$out/cable-fig7/history.csv" every ::1 using 1:5 with lines lw 1.2 lc rgb "#0060c0" title "corrected", \
+       "$out/cable-fig7/history.csv" every ::1 using 1:2 with lines dt 2 lc rgb "black" title "Fc"
+} else {
+  plot "$out/cable-fig7/history.csv" every ::1 using 1:5 with lines lw 1.2 title "corrected", \
+       "$out/cable-fig7/history.csv" every ::1 using 1:2 with lines dt 2 title "Fc"
+}
+set title "(d) one-mode tension dTc1"
+plot "$out/cable-fig7/history.csv" every ::1 using 1:6 with lines lw 1.2 notitle
+unset multiplot
+EOF
+  made="$made $out/cable-fig7/fig7_cable.png"
+fi
+
+if [ -f "$out/axial-fig9/history.csv" ]; then
+  gnuplot <<EOF
+set terminal pngcairo size 1000,1100 font ",10" noenhanced
+set output "$out/axial-fig9/fig9_axial.png"
+set datafile separator ","
+set multiplot layout 4,1 title "Paper Fig. 9: coupled beam-cable extension, phi_mx = 0.25 rad"
+set grid
+set xlabel "t (s)"
+set title "(a) centrifugal force Fc"
+set ylabel "N"
+plot "$out/axial-fig9/history.csv" every ::1 using 1:2 with lines lw 1.2 notitle
+set title "(b) beam tip displacement u_b(lb)"
+set ylabel "m"
+plot "$out/axial-fig9/history.csv" every ::1 using 1:3 with lines lw 1.2 notitle
+set title "(c) beam axial force T_b(lb)"
+set ylabel "N"
+plot "$out/axial-fig9/history.csv" every ::1 using 1:4 with lines lw 1.2 notitle
+set title "(d) beam axial force T_b(lb/2)"
+plot "$out/axial-fig9/history.csv" every ::1 using 1:5 with lines lw 1.2 notitle
+unset multiplot
+EOF
+  made="$made $out/axial-fig9/fig9_axial.png"
 fi
 echo "plot-all: wrote$made"

@@ -510,8 +510,7 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         {"pendulum", "length_m", c->cable_length_m},
     };
     /* the cable model needs no beam; the axial model no bending stiffness */
-    size_t first_req = c->type == BP_MODEL_CABLE && !modes_only ? 3 :
-                       c->type == BP_MODEL_AXIAL && !modes_only ? 1 : 0;
+    size_t first_req = c->type == BP_MODEL_CABLE ? 3 : c->type == BP_MODEL_AXIAL ? 1 : 0;
     for (size_t i = first_req; i < sizeof req / sizeof req[0]; ++i)
         if (!isfinite(req[i].val) && !(i == 0 && isfinite(c->kappa_o))) {
             char full[128];

@@ -158,6 +158,7 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
         return 2;
     }
     m->flex = L->modes;
+    m->block_omega_rad_s[BP_BLK_FLEX] = L->modes->omega_rad_s;
     bp_layout_init(&m->layout, n, 0, 0, 0, 0);
     L->pendulum = c->enabled;
     L->mp_kg = c->enabled ? c->mass_kg : 0.0;

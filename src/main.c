@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bpsim/axialmodes.h"
+#include "bpsim/cablemodes.h"
 #include "bpsim/case.h"
 #include "bpsim/flexmodes.h"
 #include "bpsim/model.h"
@@ -29,6 +31,9 @@ static void usage(FILE *out)
         "      DIR/summary.json (default DIR: out/<case name>)\n"
         "  modes CASE [--set S.K=V]... [--modes K] [-o DIR]\n"
         "      beam-pendulum eigenset: table on stdout; DIR/modes.csv, DIR/shapes.csv\n"
+        "  modes CASE --cable | --axial [--modes K] [-o DIR]\n"
+        "      cable + tip-mass modes (DIR/cable_modes.csv) or coupled beam-cable\n"
+        "      extensional modes (DIR/axial_modes.csv)\n"
         "  modes --kappa-o A:B:N --mu-r M [--modes K] [-o DIR]\n"
         "      nondimensional sweep (paper Fig. 3): DIR/modes_sweep.csv\n"
         "  keys [--markdown]\n"
@@ -41,7 +46,7 @@ static void usage(FILE *out)
 typedef struct {
     const char *case_path, *out_dir, *kappa_spec;
     double mu_r;
-    int n_modes, n_set, markdown;
+    int n_modes, n_set, markdown, cable, axial;
     const char *set[BP_MAX_SET];
 } cli_args;
 
@@ -83,6 +88,10 @@ static int parse_args(int argc, char **argv, cli_args *a)
             }
             a->mu_r = v;
             ++i;
+        } else if (!strcmp(s, "--cable")) {
+            a->cable = 1;
+        } else if (!strcmp(s, "--axial")) {
+            a->axial = 1;
         } else if (!strcmp(s, "--markdown")) {
             a->markdown = 1;
         } else if (s[0] == '-' && s[1]) {
@@ -252,6 +261,93 @@ static int cmd_modes_sweep(const cli_args *a)
     return rc;
 }
 
+/* Write table t as DIR/name atomically; returns 0 or EXIT_IO. */
+static int write_table(const bp_table *t, const char *dir, const char *name)
+{
+    char err[1024];
+    bp_outset o = {0};
+    if (bp_mkdir_p(dir, err, sizeof err) ||
+        bp_table_write_csv(t, bp_outset_add(&o, dir, name), err, sizeof err) ||
+        bp_outset_commit(&o, err, sizeof err)) {
+        bp_outset_abort(&o);
+        fprintf(stderr, "bpsim: %s\n", err);
+        return EXIT_IO;
+    }
+    return 0;
+}
+
+static int need_cable(const bp_case *c)
+{
+    if (isfinite(c->EA_N) && isfinite(c->cable_density_kg_m3) && c->mass_kg > 0)
+        return 0;
+    fprintf(stderr, "bpsim: %s: cable modes need cable.EA_N, cable.density_kg_m3 and "
+            "pendulum.mass_kg\n", c->path);
+    return EXIT_BADINPUT;
+}
+
+/* bpsim modes CASE --cable: the cable + tip-mass eigenset (DESIGN.md §4). */
+static int cmd_modes_cable(const cli_args *a, const bp_case *c)
+{
+    if (need_cable(c))
+        return EXIT_BADINPUT;
+    int nm = a->n_modes ? a->n_modes : c->cable_modes;
+    bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
+                          c->mass_kg, c->paper_projection};
+    bp_cablemodes *m;
+    if (bp_cablemodes_create(&cp, nm, &m)) {
+        fprintf(stderr, "bpsim: %s: the cable eigenset could not be computed\n", c->path);
+        return EXIT_SOLVER;
+    }
+    static const char *const cols[] = {"mode", "omega_rad_s", "k_lc", "Njj", "Nbj"};
+    printf("# cable modes of %s: rho_c Ac lc/mp = %.6g, c = %.6g m/s, N_cbj %s\n", c->name,
+           m->mass_ratio, m->wave_speed_m_s,
+           c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+    printf("%4s %14s %12s %12s %14s\n", "mode", "omega_rad_s", "k_lc", "Njj_kg", "Nbj_s2");
+    bp_table t;
+    bp_table_init(&t, 5, cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[5] = {j + 1, m->omega_rad_s[j], m->k_lc[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %12.8f %12.6g %14.6g\n", j + 1, row[1], row[2], row[3], row[4]);
+    }
+    int rc = a->out_dir ? write_table(&t, a->out_dir, "cable_modes.csv") : 0;
+    bp_table_free(&t);
+    bp_cablemodes_free(m);
+    return rc;
+}
+
+/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset (DESIGN.md §5). */
+static int cmd_modes_axial(const cli_args *a, const bp_case *c)
+{
+    if (need_cable(c))
+        return EXIT_BADINPUT;
+    int nm = a->n_modes ? a->n_modes : c->axial_modes;
+    bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
+                          c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
+                          c->cable_length_m, c->mass_kg, c->paper_projection};
+    bp_axialmodes *m;
+    if (bp_axialmodes_create(&ap, nm, &m)) {
+        fprintf(stderr, "bpsim: %s: the extensional eigenset could not be computed\n", c->path);
+        return EXIT_SOLVER;
+    }
+    static const char *const cols[] = {"mode", "omega_rad_s", "Njj", "Nbj"};
+    printf("# coupled beam-cable extensional modes of %s: EbAb = %.6g N, N_ebj %s\n", c->name,
+           m->bar_EA_N, c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+    printf("%4s %14s %12s %14s %12s\n", "mode", "omega_rad_s", "Njj_kg", "Nbj_s2", "bar_share");
+    bp_table t;
+    bp_table_init(&t, 4, cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[4] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %12.6g %14.6g %12.4f\n", j + 1, row[1], row[2], row[3],
+               m->bar_mass_fraction[j]);
+    }
+    int rc = a->out_dir ? write_table(&t, a->out_dir, "axial_modes.csv") : 0;
+    bp_table_free(&t);
+    bp_axialmodes_free(m);
+    return rc;
+}
+
 static int cmd_modes(int argc, char **argv)
 {
     cli_args a;
@@ -263,6 +359,15 @@ static int cmd_modes(int argc, char **argv)
     int rc = load_case(&a, 1, &c);
     if (rc)
         return rc;
+    if (a.cable)
+        return cmd_modes_cable(&a, &c);
+    if (a.axial)
+        return cmd_modes_axial(&a, &c);
+    if (!c.nondimensional && !isfinite(c.EI_Nm2)) {
+        fprintf(stderr, "bpsim: %s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
+                "modes (use --cable or --axial for the axial subsystems)\n", c.path);
+        return EXIT_BADINPUT;
+    }
     int nm = a.n_modes ? a.n_modes : c.flex_modes;
     if (nm < 1 || nm > 200)
         return EXIT_BADINPUT;

@@ -119,7 +119,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         rc = -1;
         goto done;
     }
-    if (c->n_snapshots) {
+    if (c->n_snapshots && m->shape) {
         if (snapshot_columns(c, &r->snapshots)) { rc = -1; goto done; }
         double *zero = calloc((size_t)r->snapshots.ncols, sizeof(double));
         if (!zero) { rc = -1; goto done; }
@@ -155,7 +155,8 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
                 m->output(m, ev[i].t, y, row);
                 if (bp_table_add_row(&r->history, row)) { rc = -1; goto done; }
             }
-            if (ev[i].snapshot && take_snapshot(c, m, ev[i].t, y, ev[i].snapshot, r)) {
+            if (ev[i].snapshot && m->shape &&
+                take_snapshot(c, m, ev[i].t, y, ev[i].snapshot, r)) {
                 rc = -1;
                 goto done;
             }
@@ -215,7 +216,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
             m->output(m, target, y, row);
             if (bp_table_add_row(&r->history, row)) { rc = -1; break; }
         }
-        if (ev[i].snapshot && take_snapshot(c, m, target, y, ev[i].snapshot, r)) {
+        if (ev[i].snapshot && m->shape && take_snapshot(c, m, target, y, ev[i].snapshot, r)) {
             rc = -1;
             break;
         }
@@ -291,6 +292,14 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
             cJSON_AddItemToArray(arr, o);
         }
     }
+    static const char *const block_names[BP_BLK_COUNT] = {"flex", "cable", "axial", "mass",
+                                                          "chain"};
+    cJSON *modes = cJSON_AddObjectToObject(root, "modes_omega_rad_s");
+    for (int b = 0; b < BP_BLK_COUNT; ++b)
+        if (m->block_omega_rad_s[b] && bp_modes_in(&m->layout, (bp_block)b) > 0)
+            cJSON_AddItemToObject(modes, block_names[b],
+                                  cJSON_CreateDoubleArray(m->block_omega_rad_s[b],
+                                                          bp_modes_in(&m->layout, (bp_block)b)));
     cJSON *peaks = cJSON_AddObjectToObject(root, "peaks");
     for (int col = 1; col < r->history.ncols; ++col) {
         double v, t;
@@ -327,7 +336,7 @@ int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
     const char *p = bp_outset_add(&o, dir, "history.csv");
     if (bp_table_write_csv(&r->history, p, err, errlen))
         goto fail;
-    if (c->n_snapshots) {
+    if (r->snapshots.ncols) {
         p = bp_outset_add(&o, dir, "snapshots.csv");
         if (bp_table_write_csv(&r->snapshots, p, err, errlen))
             goto fail;

@@ -128,6 +128,7 @@ static int finish(bp_model *m, swing_impl *S, const double *omega, double zeta)
     bp_layout_init(&m->layout, 0, blk == BP_BLK_CABLE ? S->n : 0,
                    blk == BP_BLK_AXIAL ? S->n : 0, 0, 0);
     bp_modalblock_init(&S->blk, &m->layout, blk, omega, S->nb, zeta);
+    m->block_omega_rad_s[blk] = omega;
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
     if (!m->y0 || bp_jacpattern_init(&m->pattern, m->layout.n) ||
         bp_modalblock_pattern(&S->blk, &m->pattern) || bp_jacpattern_finalize(&m->pattern))

@@ -27,6 +27,7 @@ struct bp_model {
     int n_breaks;
     double breaks_s[BP_MAX_BREAKS];
     const bp_flexmodes *flex;  /* flexural eigenset, when the model has one          */
+    const double *block_omega_rad_s[BP_BLK_COUNT]; /* frequencies of each modal block  */
     /* one history row at (t, y) */
     int (*output)(bp_model *m, double t, const double *y, double *row);
     /* lateral beam displacement w(x, t) (m) at nx points, and the pendulum mass yp (m) */
