@@ -54,7 +54,8 @@ typedef struct {
 } bp_axialmodes;
 
 /* Pole-free frequency function (Eq. 35 divided by alpha_e, so that mp = 0 is allowed):
- *   D(omega) = (beta_e cb cc - sb sc) - q (beta_e cb sc + sb cc),  q = 1/alpha_e = mp omega cc/EcAc,
+ *   D(omega) = (beta_e cb cc - sb sc) - q (beta_e cb sc + sb cc),
+ *   q = 1/alpha_e = mp omega cc/EcAc,
  * sb = sin(kb lb), cb = cos(kb lb), sc = sin(kc lc), cc = cos(kc lc).  Its zeros for omega > 0
  * are exactly the natural frequencies, all simple.  Returns 0 or -1. */
 int bp_axial_freq_fn(const bp_axial_params *p, double omega_rad_s, double *D);
