@@ -38,6 +38,7 @@ static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
 static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
 static const char *const swing_names[] = {"prescribed", NULL};
+static const char *const angle_names[] = {"theta", "phi", NULL};
 
 #define F(x) offsetof(bp_case, x)
 #define POS(lo, hi) lo, hi, 1, 0, 0
@@ -115,6 +116,9 @@ static const key_def keys[] = {
      NULL, "rad", "phi_mx of the prescribed swing"},
     {"model", "delay_s", K_DOUBLE, F(delay_s), 0, RANGE(0, 1e3), NULL, "s",
      "Dt of the delayed cable tension (0 = undelayed)"},
+    {"model", "delayed_angle", K_ENUM, F(delayed_angle), 0, RANGE(0, 1), angle_names, "-",
+     "delayed model: the angle in Fc = mp lc angle'^2 and dQ = dTc angle: theta = (yp - wL)/lc, "
+     "the cable's own angle (default), or phi = yp/lc as printed in Eq. (30b)"},
     {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 2), method_names, "-",
      "bdf | adams | exact (closed form, linear model only)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",

@@ -11,6 +11,7 @@
 #include "bpsim/axialmodes.h"
 #include "bpsim/cablemodes.h"
 #include "bpsim/case.h"
+#include "bpsim/compare.h"
 #include "bpsim/flexmodes.h"
 #include "bpsim/model.h"
 #include "bpsim/run.h"
@@ -36,6 +37,9 @@ static void usage(FILE *out)
         "      extensional modes (DIR/axial_modes.csv)\n"
         "  modes --kappa-o A:B:N --mu-r M [--modes K] [-o DIR]\n"
         "      nondimensional sweep (paper Fig. 3): DIR/modes_sweep.csv\n"
+        "  compare CASE [--models linear,delayed,coupled] [--delays 0,1e-3,1e-2] [-o DIR]\n"
+        "      the same case as each model: peaks, times, differences from the coupled\n"
+        "      model, CVODE statistics; DIR/compare.csv and DIR/<variant>/ histories\n"
         "  keys [--markdown]\n"
         "      every case-file key with its unit, default and allowed range\n"
         "  help\n"
@@ -450,6 +454,8 @@ int main(int argc, char **argv)
         return cmd_run(argc - 2, argv + 2);
     if (!strcmp(cmd, "modes"))
         return cmd_modes(argc - 2, argv + 2);
+    if (!strcmp(cmd, "compare"))
+        return bp_cmd_compare(argc - 2, argv + 2);
     if (!strcmp(cmd, "keys")) {
         bp_case_print_keys(stdout, argc > 2 && !strcmp(argv[2], "--markdown"));
         return 0;

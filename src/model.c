@@ -14,9 +14,11 @@ int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
         return bp_cable_create(c, out, err, errlen);
     case BP_MODEL_AXIAL:
         return bp_axial_create(c, out, err, errlen);
+    case BP_MODEL_DELAYED:
+        return bp_delayed_create(c, out, err, errlen);
     default:
         snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
-                 "(available: linear, cable, axial)", bp_model_name(c->type));
+                 "(available: linear, cable, axial, delayed)", bp_model_name(c->type));
         return 2;
     }
 }
@@ -27,6 +29,7 @@ void bp_model_free(bp_model *m)
         return;
     if (m->destroy)
         m->destroy(m);
+    bp_history_free(m->hist);
     bp_jacpattern_free(&m->pattern);
     free(m->y0);
     free(m);

@@ -106,6 +106,73 @@ static int take_snapshot(const bp_case *c, bp_model *m, double t, const double *
     return 0;
 }
 
+/* The DDE path (delay models): the driver of dde.h steps one accepted step at a time,
+ * fills the model's history, lands on the breaking points and hands back the state at
+ * every event time. */
+typedef struct {
+    const bp_case *c;
+    bp_model *m;
+    const event *ev;
+    long next;
+    double *row;
+    bp_run_result *r;
+    int failed;
+} dde_ctx;
+
+static int dde_output(double t, const double *y, void *user)
+{
+    dde_ctx *x = user;
+    const event *e = &x->ev[x->next++];
+    for (int k = 0; k < x->m->layout.n; ++k)
+        if (!isfinite(y[k]))
+            return x->failed = -2;
+    if (e->is_output) {
+        x->m->output(x->m, t, y, x->row);
+        if (bp_table_add_row(&x->r->history, x->row))
+            return x->failed = -1;
+    }
+    if (e->snapshot && x->m->shape && take_snapshot(x->c, x->m, t, y, e->snapshot, x->r))
+        return x->failed = -1;
+    return 0;
+}
+
+static int dde_source(int k, double t, double *y, void *user)
+{
+    bp_model *m = user;
+    return m->at_break ? m->at_break(m, k, t, y) : 0;
+}
+
+static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, double *y,
+                   double *row, bp_run_result *r, char *err, size_t errlen)
+{
+    double *t_out = malloc((size_t)n_ev * sizeof(double));
+    if (!t_out)
+        return -1;
+    for (long i = 0; i < n_ev; ++i)
+        t_out[i] = ev[i].t;
+    dde_ctx x = {.c = c, .m = m, .ev = ev, .row = row, .r = r};
+    bp_dde d = {.ode = &m->ode, .hist = m->hist, .store = m->store, .store_user = m,
+                .n_delays = m->n_delays, .delays_s = m->delays_s,
+                .n_sources = m->n_breaks, .sources_s = m->breaks_s,
+                .at_source = dde_source, .source_user = m,
+                .output = dde_output, .output_user = &x};
+    bp_solver_opts opts = bp_solver_opts_from_case(c);
+    bp_dde_stats st;
+    memset(&st, 0, sizeof st);
+    int rc = bp_dde_integrate(&d, &opts, 0.0, y, c->t_end_s, (int)n_ev, t_out, NULL, &st,
+                              err, errlen);
+    free(t_out);
+    r->stats = st.solver;
+    if (x.failed == -1)
+        return -1;
+    if (x.failed == -2) {
+        snprintf(err, errlen, "the solution became non-finite; hint: check the case "
+                 "parameters or tighten solver.rtol");
+        return 3;
+    }
+    return rc ? 3 : 0;
+}
+
 int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
@@ -165,6 +232,10 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         goto done;
     }
 
+    if (m->hist) {
+        rc = run_dde(c, m, ev, n_ev, y, row, r, err, errlen);
+        goto done;
+    }
     bp_solver_opts opts = bp_solver_opts_from_case(c);
     bp_solver *s = NULL;
     if ((rc = bp_solver_create(&m->ode, &opts, 0.0, y, &s, err, errlen))) {

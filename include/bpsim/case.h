@@ -16,6 +16,7 @@ typedef enum { BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_EXACT } bp_method;
 typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
 typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
 typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
+typedef enum { BP_ANGLE_THETA, BP_ANGLE_PHI } bp_delayed_angle;
 
 typedef struct {
     /* [beam] */
@@ -42,6 +43,7 @@ typedef struct {
     bp_model_type type;
     int flex_modes, paper_nb, axial_on;
     double swing_amplitude_rad, delay_s;
+    bp_delayed_angle delayed_angle;
     /* [solver] */
     bp_method method;
     bp_linsolver linear_solver;

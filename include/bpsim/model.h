@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "bpsim/case.h"
+#include "bpsim/dde.h"
 #include "bpsim/flexmodes.h"
 #include "bpsim/jacpattern.h"
 #include "bpsim/layout.h"
@@ -39,6 +40,11 @@ struct bp_model {
     int (*exact_state)(bp_model *m, double t, double *y);
     void (*destroy)(bp_model *m);
     void *impl;
+    /* delay models only (hist != NULL): the run loop uses the DDE driver (dde.h) */
+    bp_history *hist;          /* owned by the model, freed by bp_model_free          */
+    int n_delays;
+    double delays_s[4];
+    bp_dde_store_fn store;     /* the stored quantities of a state (user = the model) */
 };
 
 /* Build the model the case asks for.  Returns 0, 2 for a case that cannot be built
@@ -52,5 +58,7 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
  * coupled beam-cable extension. */
 int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+/* The paper's delayed cable coupling (delayed.c). */
+int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 
 #endif

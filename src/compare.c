@@ -1,0 +1,253 @@
+/* compare.c - `bpsim compare`: the same case as the linear, delayed (one run per delay)
+ * and fully coupled models, one table of peaks and differences (paper Fig. 8 study).
+ *
+ * For each quantity (wL, phi, Q, dTc, T_b where a model has it) and each variant: the peak
+ * |value| and its time, and the RMS and maximum difference from the reference variant on
+ * the common output grid.  The reference is the coupled model when it is among the
+ * variants (the physical reference: no delay, no small-angle approximation), otherwise
+ * the first variant; the table says which.  CVODE statistics and the wall time are listed
+ * per variant.  Every variant's history is kept in DIR/<variant>/, and
+ * scripts/plot-compare.sh draws the overlays. */
+#include "bpsim/compare.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bpsim/case.h"
+#include "bpsim/model.h"
+#include "bpsim/run.h"
+#include "bpsim/table.h"
+
+#define MAX_VARIANTS 16
+
+typedef struct {
+    char name[64];
+    bp_model_type type;
+    double delay_s;
+    bp_run_result r;
+    int ok;
+    char err[512];
+} variant;
+
+static const struct { const char *col, *label, *unit; } quantities[] = {
+    {"wL_m", "wL", "m"},          {"phi_rad", "phi", "rad"}, {"Q_N", "Q", "N"},
+    {"dTc_pivot_N", "dTc", "N"},  {"Tb_tip_N", "T_b", "N"},  {"dQ_N", "dQ", "N"},
+    {"dwL_m", "dwL", "m"}};
+#define N_Q (sizeof quantities / sizeof quantities[0])
+
+static int col_index(const bp_table *t, const char *name)
+{
+    for (int c = 0; c < t->ncols; ++c)
+        if (!strcmp(t->names[c], name))
+            return c;
+    return -1;
+}
+
+static int parse_list(const char *s, char items[][32], int max)
+{
+    int n = 0;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok && n < max; tok = strtok_r(NULL, ",", &save))
+        snprintf(items[n++], 32, "%s", tok);
+    return n;
+}
+
+static void usage(void)
+{
+    fprintf(stderr, "usage: bpsim compare CASE [--models linear,delayed,coupled] "
+            "[--delays 0,1e-3,1e-2] [--set S.K=V]... [-o DIR]\n");
+}
+
+int bp_cmd_compare(int argc, char **argv)
+{
+    const char *case_path = NULL, *models = "linear,delayed,coupled", *delays = NULL,
+               *out_dir = NULL;
+    const char *set[BP_MAX_SET];
+    int n_set = 0;
+    for (int i = 0; i < argc; ++i) {
+        int more = i + 1 < argc;
+        if (!strcmp(argv[i], "--models") && more) models = argv[++i];
+        else if (!strcmp(argv[i], "--delays") && more) delays = argv[++i];
+        else if (!strcmp(argv[i], "-o") && more) out_dir = argv[++i];
+        else if ((!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) && more && n_set < BP_MAX_SET)
+            set[n_set++] = argv[++i];
+        else if (argv[i][0] != '-' && !case_path) case_path = argv[i];
+        else {
+            fprintf(stderr, "bpsim compare: unexpected argument %s\n", argv[i]);
+            usage();
+            return 2;
+        }
+    }
+    if (!case_path) {
+        usage();
+        return 2;
+    }
+    bp_case base;
+    bp_case_error cerr;
+    if (bp_case_load(case_path, n_set, set, 0, &base, &cerr)) {
+        fprintf(stderr, "bpsim: ");
+        bp_case_error_print(&cerr, stderr);
+        return 2;
+    }
+    char mlist[8][32], dlist[MAX_VARIANTS][32];
+    int nm = parse_list(models, mlist, 8), nd = 0;
+    double dvals[MAX_VARIANTS];
+    if (delays) {
+        nd = parse_list(delays, dlist, MAX_VARIANTS);
+        for (int i = 0; i < nd; ++i) {
+            char *end;
+            dvals[i] = strtod(dlist[i], &end);
+            if (*end || !(dvals[i] >= 0) || !isfinite(dvals[i])) {
+                fprintf(stderr, "bpsim compare: --delays %s: '%s' is not a delay >= 0 s\n",
+                        delays, dlist[i]);
+                return 2;
+            }
+        }
+    } else {
+        nd = 1;
+        dvals[0] = base.delay_s;
+    }
+    variant *v = calloc(MAX_VARIANTS, sizeof *v);
+    int nv = 0, ref = -1;
+    for (int i = 0; i < nm; ++i) {
+        bp_model_type t;
+        if (!strcmp(mlist[i], "linear")) t = BP_MODEL_LINEAR;
+        else if (!strcmp(mlist[i], "delayed")) t = BP_MODEL_DELAYED;
+        else if (!strcmp(mlist[i], "coupled")) t = BP_MODEL_COUPLED;
+        else {
+            fprintf(stderr, "bpsim compare: --models: unknown model '%s' (allowed: linear, "
+                    "delayed, coupled)\n", mlist[i]);
+            free(v);
+            return 2;
+        }
+        int reps = t == BP_MODEL_DELAYED ? nd : 1;
+        for (int k = 0; k < reps && nv < MAX_VARIANTS; ++k) {
+            variant *x = &v[nv];
+            x->type = t;
+            x->delay_s = t == BP_MODEL_DELAYED ? dvals[k] : 0.0;
+            if (t == BP_MODEL_DELAYED)
+                snprintf(x->name, sizeof x->name, "delayed_Dt%gs", x->delay_s);
+            else
+                snprintf(x->name, sizeof x->name, "%.31s", mlist[i]);
+            if (t == BP_MODEL_COUPLED && ref < 0)
+                ref = nv;
+            ++nv;
+        }
+    }
+    if (ref < 0)
+        ref = 0;
+    char dir[1100];
+    snprintf(dir, sizeof dir, "%s", out_dir ? out_dir : "");
+    if (!out_dir)
+        snprintf(dir, sizeof dir, "out/%s-compare", base.name);
+    int failures = 0;
+    for (int i = 0; i < nv; ++i) {
+        bp_case c = base;
+        c.type = v[i].type;
+        c.delay_s = v[i].delay_s;
+        if (c.type == BP_MODEL_LINEAR && c.method == BP_METHOD_EXACT)
+            c.method = BP_METHOD_BDF;
+        bp_case_error e;
+        if (bp_case_validate(&c, 0, &e)) {
+            snprintf(v[i].err, sizeof v[i].err, "%s", e.message);
+            ++failures;
+            continue;
+        }
+        bp_model *m = NULL;
+        int rc = bp_model_create(&c, &m, v[i].err, sizeof v[i].err);
+        if (!rc)
+            rc = bp_run(&c, m, &v[i].r, v[i].err, sizeof v[i].err);
+        if (!rc) {
+            char sub[1200], werr[512];
+            snprintf(sub, sizeof sub, "%s/%s", dir, v[i].name);
+            if (bp_run_write(&c, m, &v[i].r, sub, werr, sizeof werr)) {
+                fprintf(stderr, "bpsim compare: %s\n", werr);
+                bp_model_free(m);
+                for (int k = 0; k <= i; ++k) bp_run_result_free(&v[k].r);
+                free(v);
+                return 4;
+            }
+            v[i].ok = 1;
+        } else {
+            ++failures;
+        }
+        bp_model_free(m);
+        fprintf(stderr, "bpsim compare: %-20s %s\n", v[i].name, v[i].ok ? "ok" : v[i].err);
+    }
+    /* the table */
+    FILE *txt = NULL;
+    char path[1300];
+    bp_outset o = {0};
+    char err[1024];
+    if (bp_mkdir_p(dir, err, sizeof err)) {
+        fprintf(stderr, "bpsim compare: %s\n", err);
+        free(v);
+        return 4;
+    }
+    const char *tmp = bp_outset_add(&o, dir, "compare.csv");
+    txt = fopen(tmp, "w");
+    if (!txt) {
+        fprintf(stderr, "bpsim compare: cannot write %s\n", tmp);
+        free(v);
+        return 4;
+    }
+    fprintf(txt, "variant,model,delay_s,quantity,unit,peak_abs,t_peak_s,rms_diff_vs_ref,"
+            "max_diff_vs_ref,reference,steps,rhs_evals,jac_evals,wall_s,status\n");
+    printf("# bpsim compare %s: reference = %s (differences on the common %g s grid)\n",
+           base.name, v[ref].name, base.dt_s);
+    printf("%-18s %-5s %12s %9s %12s %12s %9s %8s\n", "variant", "qty", "peak", "t_peak_s",
+           "rms_diff", "max_diff", "steps", "wall_s");
+    for (int i = 0; i < nv; ++i) {
+        if (!v[i].ok) {
+            fprintf(txt, "%s,%s,%g,,,,,,,%s,,,,,\"failed: %s\"\n", v[i].name,
+                    bp_model_name(v[i].type), v[i].delay_s, v[ref].name, v[i].err);
+            continue;
+        }
+        for (size_t q = 0; q < N_Q; ++q) {
+            int ci = col_index(&v[i].r.history, quantities[q].col);
+            if (ci < 0)
+                continue;
+            double pk, tp;
+            bp_run_peak(&v[i].r.history, ci, &pk, &tp);
+            double rms = NAN, mx = NAN;
+            int cr = v[ref].ok ? col_index(&v[ref].r.history, quantities[q].col) : -1;
+            if (cr >= 0 && v[ref].r.history.nrows == v[i].r.history.nrows) {
+                double s2 = 0.0;
+                mx = 0.0;
+                for (long k = 0; k < v[i].r.history.nrows; ++k) {
+                    double d = bp_table_at(&v[i].r.history, k, ci) -
+                               bp_table_at(&v[ref].r.history, k, cr);
+                    s2 += d * d;
+                    mx = fmax(mx, fabs(d));
+                }
+                rms = sqrt(s2 / v[i].r.history.nrows);
+            }
+            const bp_solver_stats *st = &v[i].r.stats;
+            fprintf(txt, "%s,%s,%g,%s,%s,%.10g,%.10g,%.10g,%.10g,%s,%ld,%ld,%ld,%.6f,ok\n",
+                    v[i].name, bp_model_name(v[i].type), v[i].delay_s, quantities[q].label,
+                    quantities[q].unit, pk, tp, rms, mx, v[ref].name, st->steps, st->rhs_evals,
+                    st->jac_evals, v[i].r.wall_s);
+            printf("%-18s %-5s %12.5g %9.3f %12.4g %12.4g %9ld %8.3f\n", v[i].name,
+                   quantities[q].label, pk, tp, rms, mx, st->steps, v[i].r.wall_s);
+        }
+    }
+    int bad = ferror(txt) != 0;
+    if (fclose(txt))
+        bad = 1;
+    if (bad || bp_outset_commit(&o, err, sizeof err)) {
+        bp_outset_abort(&o);
+        fprintf(stderr, "bpsim compare: cannot write %s/compare.csv\n", dir);
+        failures = -1;
+    } else {
+        snprintf(path, sizeof path, "%s/compare.csv", dir);
+        printf("bpsim compare: %d variants -> %s\n", nv, path);
+    }
+    for (int i = 0; i < nv; ++i)
+        bp_run_result_free(&v[i].r);
+    free(v);
+    return failures < 0 ? 4 : failures ? 3 : 0;
+}
