@@ -75,6 +75,8 @@ run: deps
 	$(BIN) run cases/cable-fig7.ini -o out/cable-fig7
 	$(BIN) run cases/cable-fig7.ini --set cable.paper_projection=true -o out/cable-fig7-paper
 	$(BIN) run cases/axial-fig9.ini -o out/axial-fig9
+	$(BIN) compare cases/coupling-fig8.ini --delays 0,0.001,0.01 -o out/coupling-fig8-compare
+	sh scripts/plot-compare.sh out/coupling-fig8-compare
 	sh scripts/plot-all.sh out
 
 check: deps

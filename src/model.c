@@ -1,6 +1,8 @@
 /* model.c - model factory and the parts every model shares (model.h). */
 #include "bpsim/model.h"
 
+#include "bpsim/coupled.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -16,9 +18,11 @@ int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
         return bp_axial_create(c, out, err, errlen);
     case BP_MODEL_DELAYED:
         return bp_delayed_create(c, out, err, errlen);
+    case BP_MODEL_COUPLED:
+        return bp_coupled_create(c, out, err, errlen);
     default:
         snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
-                 "(available: linear, cable, axial, delayed)", bp_model_name(c->type));
+                 "(available: linear, cable, axial, delayed, coupled)", bp_model_name(c->type));
         return 2;
     }
 }
