@@ -16,6 +16,13 @@ WARN_EXTRA = -Wshadow -Wpointer-arith -Wstrict-prototypes -Wmissing-prototypes \
              -Wformat=2 -Wundef -Wvla
 WARN       = $(WARN_BASE) $(WARN_EXTRA)
 
+# MPI=1: bpsim sweep's MPI task farm (OpenMPI); build it in its own BUILD directory
+ifeq ($(MPI),1)
+CC       = mpicc
+CPPFLAGS += -DBPSIM_MPI
+DEB_PKGS_MPI = libopenmpi-dev openmpi-bin
+endif
+
 CPPFLAGS += -Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE
 CFLAGS   += -std=c11 $(OPT) $(WARN) $(XCFLAGS)
 LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
@@ -26,7 +33,7 @@ LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
 
 # -- Debian packages the build, the tests and the plots need ----------------
 DEB_PKGS = libsundials-dev libsuitesparse-dev liblapacke-dev libopenblas-dev \
-           libinih-dev libcjson-dev gnuplot-nox
+           libinih-dev libcjson-dev gnuplot-nox parallel $(DEB_PKGS_MPI)
 
 # -- sources ------------------------------------------------------------------
 LIB_SRC   = $(filter-out src/main.c,$(wildcard src/*.c))

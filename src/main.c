@@ -12,9 +12,11 @@
 #include "bpsim/cablemodes.h"
 #include "bpsim/case.h"
 #include "bpsim/compare.h"
+#include "bpsim/converge.h"
 #include "bpsim/flexmodes.h"
 #include "bpsim/model.h"
 #include "bpsim/run.h"
+#include "bpsim/sweep.h"
 #include "bpsim/table.h"
 
 #define EXIT_BADINPUT 2
@@ -40,6 +42,12 @@ static void usage(FILE *out)
         "  compare CASE [--models linear,delayed,coupled] [--delays 0,1e-3,1e-2] [-o DIR]\n"
         "      the same case as each model: peaks, times, differences from the coupled\n"
         "      model, CVODE statistics; DIR/compare.csv and DIR/<variant>/ histories\n"
+        "  sweep CASE --vary S.K=SPEC... [-j N] [-o DIR] [--resume] [--plan|--shard K/N|--point I]\n"
+        "      parameter sweep on N workers (resumable; docs/batch.md); DIR/sweep.csv\n"
+        "  merge [-o OUT] DIR...\n"
+        "      join the shards of a sweep into OUT/sweep.csv\n"
+        "  converge CASE [--rtol A:B:N] [--methods bdf,adams] [--solvers dense,klu] [--modes LIST]\n"
+        "      tolerance/mode convergence: DIR/converge.csv, work_precision.png\n"
         "  keys [--markdown]\n"
         "      every case-file key with its unit, default and allowed range\n"
         "  help\n"
@@ -456,6 +464,12 @@ int main(int argc, char **argv)
         return cmd_modes(argc - 2, argv + 2);
     if (!strcmp(cmd, "compare"))
         return bp_cmd_compare(argc - 2, argv + 2);
+    if (!strcmp(cmd, "sweep"))
+        return bp_cmd_sweep(argc - 2, argv + 2);
+    if (!strcmp(cmd, "merge"))
+        return bp_cmd_merge(argc - 2, argv + 2);
+    if (!strcmp(cmd, "converge"))
+        return bp_cmd_converge(argc - 2, argv + 2);
     if (!strcmp(cmd, "keys")) {
         bp_case_print_keys(stdout, argc > 2 && !strcmp(argv[2], "--markdown"));
         return 0;
