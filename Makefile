@@ -84,6 +84,9 @@ run: deps
 	$(BIN) run cases/axial-fig9.ini -o out/axial-fig9
 	$(BIN) compare cases/coupling-fig8.ini --delays 0,0.001,0.01 -o out/coupling-fig8-compare
 	sh scripts/plot-compare.sh out/coupling-fig8-compare
+	$(BIN) sweep cases/stiffness-sweep.ini --vary beam.kappa_o=log:0.2:10:60 \
+	  --vary beam.mu_r=50,5 --no-progress -o out/stiffness-sweep
+	sh scripts/plot-sweep.sh out/stiffness-sweep
 	sh scripts/plot-all.sh out
 
 check: deps
