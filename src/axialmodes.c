@@ -46,6 +46,7 @@
  * below 1e5 rad/s (2136 modes, 32 of them bar-dominated) the eigenvalue count of an
  * independent finite-element model equals the modal count. */
 #include "bpsim/axialmodes.h"
+#include "bpsim/series.h"
 
 #include <float.h>
 #include <math.h>
@@ -107,49 +108,6 @@ static double one_minus_cos(double n, double t)
     if (fmod(n, 2.0) == 0.0) return 2.0 * h * h;          /* 1 - cos t */
     double g = cos(0.5 * t);
     return 2.0 * g * g;                                     /* 1 + cos t */
-}
-
-/* 1 - sin(y)/y, series below |y| = 1. */
-static double one_minus_sinc(double y, double sin_y)
-{
-    if (fabs(y) < 1.0) {
-        double y2 = y * y, term = y2 / 6.0, sum = 0.0;
-        for (int n = 1; n < 30 && fabs(term) > 1e-18 * fabs(sum); n++) {
-            sum += term;
-            term *= -y2 / ((2.0 * n + 2.0) * (2.0 * n + 3.0));
-        }
-        return sum;
-    }
-    return 1.0 - sin_y / y;
-}
-
-/* (sin x - x cos x)/x^2 = x/3 - x^3/30 + ... (int_0^l r sin(kr) dr = l^2 * this at x = kl). */
-static double f_rsin(double x, double sin_x, double cos_x)
-{
-    if (fabs(x) < 0.5) {
-        double x2 = x * x, term = x / 3.0, sum = 0.0;
-        for (int n = 1; n < 30 && fabs(term) > 1e-18 * fabs(sum); n++) {
-            sum += term;
-            term *= -x2 / (2.0 * n * (2.0 * n + 3.0));
-        }
-        return sum;
-    }
-    return (sin_x - x * cos_x) / (x * x);
-}
-
-/* (x sin x - (1 - cos x))/x^2 = 1/2 - x^2/8 + x^4/144 - ... (int_0^l r cos(kr) dr = l^2 * this),
- * series sum_{n>=1} (-1)^(n+1) (2n-1) x^(2n-2)/(2n)!. */
-static double f_rcos(double x, double sin_x, double omc_x)
-{
-    if (fabs(x) < 0.5) {
-        double x2 = x * x, term = 0.5, sum = 0.0;
-        for (int n = 1; n < 30 && fabs(term) > 1e-18 * fabs(sum); n++) {
-            sum += term;
-            term *= -x2 / ((2.0 * n - 1.0) * (2.0 * n + 2.0));
-        }
-        return sum;
-    }
-    return (x * sin_x - omc_x) / (x * x);
 }
 
 static int finite_pos(double v) { return isfinite(v) && v > 0.0; }
@@ -430,8 +388,8 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
         /* N_ejj (Eq. 37 with the mass term at r = lc, DESIGN.md §5), closed-form integrals:
          * int sin^2 = (l/2)(1 - sin 2th/(2th)), int cos^2 = (l/2)(1 + sin 2th/(2th)),
          * int 2 sin cos = l sin^2 th / th. */
-        double omsb = one_minus_sinc(2.0 * thb, 2.0 * ph.sinb * ph.cosb);
-        double omsc = one_minus_sinc(2.0 * thc, 2.0 * ph.sinc * ph.cosc);
+        double omsb = bp_one_minus_sinc(2.0 * thb, 2.0 * ph.sinb * ph.cosb);
+        double omsc = bp_one_minus_sinc(2.0 * thc, 2.0 * ph.sinc * ph.cosc);
         double Nb = c.rhoAb * C1s * C1s * 0.5 * c.lb * omsb;
         double Nc = c.rhoAc * (C3s * C3s * 0.5 * c.lc * omsc + C4s * C4s * 0.5 * c.lc * (2.0 - omsc)
                                + C3s * C4s * c.lc * ph.sinc * ph.sinc / thc);
@@ -439,13 +397,14 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
         m->bar_mass_fraction[j] = Nb / m->Njj_kg[j];
 
         /* Printed N_ebj (Eq. 37): rho_b Ab int (x/EbAb) psi_eb + rho_c Ac int u_cs psi_ec, with
-         * int_0^l r sin(kr) = l^2 f_rsin, int_0^l r cos(kr) = l^2 f_rcos, int_0^l sin(kr) =
-         * l (1 - cos th)/th, int_0^l cos(kr) = l sin th / th. */
+         * int_0^l r sin(kr) = l^2 bp_sin_minus_xcos_over_x2, int_0^l r cos(kr) =
+         * l^2 bp_xsin_minus_omc_over_x2 (series.h), int_0^l sin(kr) = l (1 - cos th)/th,
+         * int_0^l cos(kr) = l sin th / th. */
         double omcc = one_minus_cos(ph.nc, ph.tc);
-        double Ib = C1s * c.lb * c.lb * f_rsin(thb, ph.sinb, ph.cosb);
+        double Ib = C1s * c.lb * c.lb * bp_sin_minus_xcos_over_x2(thb, ph.sinb, ph.cosb);
         double Ic0 = C3s * c.lc * omcc / thc + C4s * c.lc * ph.sinc / thc;
-        double Ic1 = C3s * c.lc * c.lc * f_rsin(thc, ph.sinc, ph.cosc)
-                   + C4s * c.lc * c.lc * f_rcos(thc, ph.sinc, omcc);
+        double Ic1 = C3s * c.lc * c.lc * bp_sin_minus_xcos_over_x2(thc, ph.sinc, ph.cosc)
+                   + C4s * c.lc * c.lc * bp_xsin_minus_omc_over_x2(thc, ph.sinc, omcc);
         m->Nbj_paper_s2[j] = c.rhoAb / c.EbAb * Ib
                            + c.rhoAc * (c.lb / c.EbAb * Ic0 + Ic1 / c.EcAc);
         /* Corrected N_ebj (DESIGN.md §5): + mp u_cs(lc) psi_ec(lc).  Integrating by parts

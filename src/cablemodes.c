@@ -22,6 +22,7 @@
  * tip slope).  Both are solved by Newton's method safeguarded by bisection on the bracket
  * (it cannot leave the bracket and cannot fail to converge), to machine precision. */
 #include "bpsim/cablemodes.h"
+#include "bpsim/series.h"
 
 #include <float.h>
 #include <math.h>
@@ -32,36 +33,6 @@
 #endif
 #define PI_2 1.57079632679489661923
 #define PI_4 0.78539816339744830962
-
-/* 1 - sin(y)/y without cancellation for small y (series below |y| = 1). */
-static double one_minus_sinc(double y, double sin_y)
-{
-    if (fabs(y) < 1.0) {
-        double y2 = y * y, term = y2 / 6.0, sum = 0.0;
-        for (int n = 1; n < 30 && fabs(term) > 1e-18 * fabs(sum); n++) {
-            sum += term;
-            term *= -y2 / ((2.0 * n + 2.0) * (2.0 * n + 3.0));
-        }
-        return sum;
-    }
-    return 1.0 - sin_y / y;
-}
-
-/* (sin x - x cos x)/x^2 without cancellation for small x, from the series
- * sum_{n>=1} (-1)^(n+1) 2n x^(2n-1)/(2n+1)!  (= x/3 - x^3/30 + x^5/840 - ...). */
-static double sin_minus_xcos_over_x2(double x, double sin_x, double cos_x)
-{
-    if (fabs(x) < 0.5) {
-        double x2 = x * x, term = x / 3.0, sum = 0.0;
-        for (int n = 1; n < 30 && fabs(term) > 1e-18 * fabs(sum); n++) {
-            sum += term;
-            /* term_n = (-1)^(n+1) 2n x^(2n-1)/(2n+1)!  ->  term_{n+1} */
-            term *= -x2 / (2.0 * n * (2.0 * n + 3.0));
-        }
-        return sum;
-    }
-    return (sin_x - x * cos_x) / (x * x);
-}
 
 int bp_cable_freq_fn(double mass_ratio, double k_lc, double *f)
 {
@@ -198,10 +169,10 @@ int bp_cablemodes_create(const bp_cable_params *p, int n, bp_cablemodes **out)
         m->cos_klc[j] = cx;
         m->dpsi_tip_1_m[j] = k * cx;
         /* N_cjj (Eq. 26): int_0^lc sin^2(kr) dr = (lc/2)(1 - sin(2x)/(2x)), sin 2x = 2 sx cx. */
-        m->Njj_kg[j] = rhoA * 0.5 * lc * one_minus_sinc(2.0 * x, 2.0 * sx * cx) + mp * sx * sx;
+        m->Njj_kg[j] = rhoA * 0.5 * lc * bp_one_minus_sinc(2.0 * x, 2.0 * sx * cx) + mp * sx * sx;
         /* Printed projection (Eq. 26): rho_c Ac int_0^lc (r/EcAc) sin(kr) dr
          * = (rho_c Ac / EcAc)(sin x - x cos x)/k^2 = (sin x - x cos x)/w^2. */
-        m->Nbj_paper_s2[j] = rhoA * lc * lc / EA * sin_minus_xcos_over_x2(x, sx, cx);
+        m->Nbj_paper_s2[j] = rhoA * lc * lc / EA * bp_sin_minus_xcos_over_x2(x, sx, cx);
         /* Corrected projection (DESIGN.md §4): add mp u_cs(lc) psi(lc).  Integrating by parts
          * (EcAc psi'' = -w^2 rho_c Ac psi, psi(0) = 0, EcAc u_cs' = 1) gives the same sum as
          *     w^2 N_cbj = psi(lc) - u_cs(lc) R,   R = EcAc psi'(lc) - mp w^2 psi(lc),

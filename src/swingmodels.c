@@ -139,11 +139,20 @@ static int finish(bp_model *m, swing_impl *S, const double *omega, double zeta)
     return 0;
 }
 
-static swing_impl *swing_new(const bp_case *c, int n)
+/* The model shell shared by both create functions: the model named `name` with its
+ * swing_impl for n modes (swing, mass, zeroed per-mode arrays) attached and destroy set.
+ * NULL when out of memory (nothing is left allocated). */
+static bp_model *swing_model_new(const bp_case *c, int n, const char *name)
 {
-    swing_impl *S = calloc(1, sizeof *S);
-    if (!S)
+    bp_model *m = calloc(1, sizeof *m);
+    swing_impl *S = m ? calloc(1, sizeof *S) : NULL;
+    if (!S) {
+        free(m);
         return NULL;
+    }
+    m->impl = S;
+    m->name = name;
+    m->destroy = swing_destroy;
     S->n = n;
     S->swing = (bp_swing){.phi_mx_rad = c->swing_amplitude_rad,
                           .omega_o_rad_s = sqrt(c->g_m_s2 / c->cable_length_m),
@@ -157,26 +166,20 @@ static swing_impl *swing_new(const bp_case *c, int n)
     S->dpsi_mid = calloc((size_t)n, sizeof(double));
     if (!S->nb || !S->dpsi_pivot || !S->psi_tip || !S->dpsi_tip || !S->psi_bar_tip ||
         !S->dpsi_mid) {
-        bp_model tmp = {.impl = S};
-        swing_destroy(&tmp);
+        bp_model_free(m);
         return NULL;
     }
-    return S;
+    return m;
 }
 
 int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
     *out = NULL;
     int n = c->cable_modes;
-    bp_model *m = calloc(1, sizeof *m);
-    swing_impl *S = m ? swing_new(c, n) : NULL;
-    if (!m || !S) {
-        free(m);
+    bp_model *m = swing_model_new(c, n, "cable");
+    if (!m)
         return -1;
-    }
-    m->impl = S;
-    m->name = "cable";
-    m->destroy = swing_destroy;
+    swing_impl *S = m->impl;
     bp_cable_params cp = {.EA_N = c->EA_N, .density_kg_m3 = c->cable_density_kg_m3,
                           .area_m2 = c->area_m2, .length_m = c->cable_length_m,
                           .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
@@ -208,15 +211,10 @@ int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
     *out = NULL;
     int n = c->axial_modes;
-    bp_model *m = calloc(1, sizeof *m);
-    swing_impl *S = m ? swing_new(c, n) : NULL;
-    if (!m || !S) {
-        free(m);
+    bp_model *m = swing_model_new(c, n, "axial");
+    if (!m)
         return -1;
-    }
-    m->impl = S;
-    m->name = "axial";
-    m->destroy = swing_destroy;
+    swing_impl *S = m->impl;
     bp_axial_params ap = {.bar_E_Pa = c->axial_E_Pa,
                           .bar_density_kg_m3 = c->axial_density_kg_m3,
                           .bar_mass_per_length_kg_m = c->mass_per_length_kg_m,

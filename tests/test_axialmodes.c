@@ -9,10 +9,13 @@
 #include "bpsim/cablemodes.h"
 
 #include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+
+#include "support/fe_bar.h"
+#include "support/quad.h"
+#include "support/tally.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -29,22 +32,16 @@
 #define LC     5.0
 #define MP     0.07
 
-static int n_fail = 0, n_check = 0;
+static tally checks; /* this test's count of checks and failures */
 
 static void check(const char *name, double err, double tol)
 {
-    int ok = (err <= tol) && !isnan(err);
-    n_check++;
-    if (!ok) n_fail++;
-    printf("  [%s] %-66s err = %.3e  (tol %.1e)\n", ok ? "PASS" : "FAIL", name, err, tol);
+    tally_err(&checks, name, err, tol);
 }
 
 static void check_int(const char *name, long got, long want)
 {
-    int ok = got == want;
-    n_check++;
-    if (!ok) n_fail++;
-    printf("  [%s] %-66s got %ld, want %ld\n", ok ? "PASS" : "FAIL", name, got, want);
+    tally_int(&checks, name, got, want);
 }
 
 static bp_axial_params params(double mp)
@@ -55,146 +52,13 @@ static bp_axial_params params(double mp)
 
 static double mp_for_ratio(double gamma) { return RHO_C * AREA_C * LC / gamma; }
 
-/* ---------------------------------------------------------------- quadrature ---------- */
-#define GL_N 10
-static double gl_x[GL_N], gl_w[GL_N];
-
-static void gl_init(void)
-{
-    for (int i = 0; i < GL_N; i++) {
-        double z = cos(M_PI * (i + 0.75) / (GL_N + 0.5)), dp = 1.0;
-        for (int it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = 0.0;
-            for (int k = 1; k <= GL_N; k++) {
-                double p2 = p1;
-                p1 = p0;
-                p0 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p2) / k;
-            }
-            dp = GL_N * (z * p0 - p1) / (z * z - 1.0);
-            double dz = p0 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-16) break;
-        }
-        gl_x[i] = z;
-        gl_w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-}
-
-static void quad_nodes(double L, int panels, double *r, double *w)
-{
-    double h = L / panels;
-    for (int p = 0; p < panels; p++)
-        for (int i = 0; i < GL_N; i++) {
-            r[p * GL_N + i] = h * (p + 0.5 + 0.5 * gl_x[i]);
-            w[p * GL_N + i] = 0.5 * h * gl_w[i];
-        }
-}
-
 /* ---------------------------------------------------------------- FE chain ------------- */
 /* Clamped at node 0; nb uniform bar elements on [0, lb], then nc uniform cable elements on
- * [0, lc] (junction node shared), point mass mp at the last node.  Element K = EA/h [1 -1;
- * -1 1], consistent M = rhoA h/6 [2 1; 1 2].  Nodes are numbered along the chain, so K and
- * M are tridiagonal. */
-typedef struct {
-    double EAb, rhoAb, lb, EAc, rhoAc, lc, mp;
-    int nb, nc;
-} fe_chain;
-
-static fe_chain fe_make(double mp, int nb, int nc)
+ * [0, lc] (junction node shared), point mass mp at the last node (support/fe_bar.h). */
+static fe_bar_chain fe_make(double mp, int nb, int nc)
 {
-    fe_chain f = {EB * MB / RHO_B, MB, LB, EA_C, RHO_C * AREA_C, LC, mp, nb, nc};
+    fe_bar_chain f = {EB * MB / RHO_B, MB, LB, EA_C, RHO_C * AREA_C, LC, mp, nb, nc};
     return f;
-}
-
-static void fe_elem(const fe_chain *f, int e, double *ke, double *me)
-{
-    if (e < f->nb) {
-        double h = f->lb / f->nb;
-        *ke = f->EAb / h;
-        *me = f->rhoAb * h / 6.0;
-    } else {
-        double h = f->lc / f->nc;
-        *ke = f->EAc / h;
-        *me = f->rhoAc * h / 6.0;
-    }
-}
-
-static void fe_assemble_dense(const fe_chain *f, double *K, double *M)
-{
-    int n = f->nb + f->nc;
-    for (int i = 0; i < n * n; i++) K[i] = M[i] = 0.0;
-    for (int e = 0; e < n; e++) {
-        double ke, me;
-        fe_elem(f, e, &ke, &me);
-        int a = e - 1, b = e; /* dofs of nodes e, e+1 */
-        K[b * n + b] += ke;
-        M[b * n + b] += 2.0 * me;
-        if (a >= 0) {
-            K[a * n + a] += ke;
-            M[a * n + a] += 2.0 * me;
-            K[a * n + b] -= ke;
-            K[b * n + a] -= ke;
-            M[a * n + b] += me;
-            M[b * n + a] += me;
-        }
-    }
-    M[(n - 1) * n + (n - 1)] += f->mp;
-}
-
-/* Eigenvalues of (K, M) below lambda = negative pivots of LDL^T of K - lambda M. */
-static long fe_sturm(const fe_chain *f, double lambda)
-{
-    int n = f->nb + f->nc;
-    double hb = f->lb / f->nb, hc = f->lc / f->nc;
-    double kb = f->EAb / hb, mb = f->rhoAb * hb / 6.0, kc = f->EAc / hc, mc = f->rhoAc * hc / 6.0;
-    double ab = 2.0 * (kb - 2.0 * lambda * mb), ac = 2.0 * (kc - 2.0 * lambda * mc);
-    double aj = (kb - 2.0 * lambda * mb) + (kc - 2.0 * lambda * mc);
-    double aend = kc - 2.0 * lambda * mc - lambda * f->mp;
-    double bb = -kb - lambda * mb, bc = -kc - lambda * mc;
-    double bb2 = bb * bb, bc2 = bc * bc, d = 0.0;
-    long neg = 0;
-    for (int i = 1; i <= n; i++) { /* node i; element i-1 on its left */
-        double a = (i < f->nb) ? ab : (i == f->nb) ? aj : (i < n) ? ac : aend;
-        double b2 = (i - 1 < f->nb) ? bb2 : bc2;
-        d = (i == 1) ? a : a - b2 / d;
-        if (d == 0.0) d = 1e-300;
-        if (d < 0.0) neg++;
-    }
-    return neg;
-}
-
-static double fe_omega_bisect(const fe_chain *f, int j, double w_hi)
-{
-    double lo = 0.0, hi = w_hi * w_hi;
-    while (fe_sturm(f, hi) < j) hi *= 2.0;
-    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; it++) {
-        double mid = 0.5 * (lo + hi);
-        if (fe_sturm(f, mid) >= j)
-            hi = mid;
-        else
-            lo = mid;
-    }
-    return sqrt(0.5 * (lo + hi));
-}
-
-static int fe_dsygv(const fe_chain *f, double *w_out)
-{
-    int n = f->nb + f->nc;
-    double *K = malloc(sizeof(double) * n * n), *M = malloc(sizeof(double) * n * n);
-    double *ev = malloc(sizeof(double) * n);
-    if (!K || !M || !ev) {
-        free(K);
-        free(M);
-        free(ev);
-        return -1;
-    }
-    fe_assemble_dense(f, K, M);
-    lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', n, K, n, M, n, ev);
-    for (int i = 0; i < n; i++) w_out[i] = sqrt(fmax(ev[i], 0.0));
-    free(K);
-    free(M);
-    free(ev);
-    return (int) info;
 }
 
 /* ---------------------------------------------------------------- root accuracy ------- */
@@ -347,15 +211,15 @@ static void test_integrals(double mp, int n)
     }
     printf("integrals by Gauss-Legendre quadrature (bar 50, cable 300 panels x %d), mp = %.3g kg, "
            "%d modes:\n",
-           GL_N, mp, n);
-    const int Pb = 50, Pc = 300, Qb = Pb * GL_N, Qc = Pc * GL_N;
+           QUAD_GL_N, mp, n);
+    const int Pb = 50, Pc = 300, Qb = Pb * QUAD_GL_N, Qc = Pc * QUAD_GL_N;
     double *xb = malloc(sizeof(double) * Qb), *wb = malloc(sizeof(double) * Qb);
     double *rc = malloc(sizeof(double) * Qc), *wc = malloc(sizeof(double) * Qc);
     double *pb = malloc(sizeof(double) * Qb * n), *pc = malloc(sizeof(double) * Qc * n);
     double *tip = malloc(sizeof(double) * n), *Mjj = malloc(sizeof(double) * n);
     double *Rt = malloc(sizeof(double) * n);
-    quad_nodes(LB, Pb, xb, wb);
-    quad_nodes(LC, Pc, rc, wc);
+    quad_composite(LB, Pb, xb, wb);
+    quad_composite(LC, Pc, rc, wc);
     double rAb = MB, rAc = RHO_C * AREA_C, EAb = m->bar_EA_N;
     /* shapes evaluated from their definition (DESIGN.md §5) and the stored coefficients */
     for (int j = 0; j < n; j++) {
@@ -505,10 +369,10 @@ static void test_fe_dsygv(void)
         check("create", 1, 0);
         return;
     }
-    fe_chain f1 = fe_make(MP, 20, 400), f2 = fe_make(MP, 40, 800);
+    fe_bar_chain f1 = fe_make(MP, 20, 400), f2 = fe_make(MP, 40, 800);
     int n1 = 420, n2 = 840;
     double *w1 = malloc(sizeof(double) * n1), *w2 = malloc(sizeof(double) * n2);
-    int info = fe_dsygv(&f1, w1) | fe_dsygv(&f2, w2);
+    int info = fe_bar_dsygv(&f1, w1) | fe_bar_dsygv(&f2, w2);
     check_int("dsygv info", info, 0);
     double hb1 = LB / 20.0, hc1 = LC / 400.0, hb2 = LB / 40.0, hc2 = LC / 800.0;
     double eR = 0.0, tolR = 0.0, emin = INFINITY, emax = 0.0;
@@ -530,21 +394,10 @@ static void test_fe_dsygv(void)
         emin, emax, jbar + 1, jbar >= 0 ? m->omega_rad_s[jbar] : 0.0);
     check_int("40+800 elements: 0 <= omega_FE/omega - 1 <= 1.5 (kh)^2/24, 40 modes", raw_ok, 1);
     check("Richardson (20+400, 40+800) vs modal omega, 40 modes (max rel)", eR, tolR + 1e-11);
-    int cnt_ok = 1;
-    for (int j = 0; j <= NM; j++) {
-        double thr =
-            (j == 0) ? 0.5 * m->omega_rad_s[0] : 0.5 * (m->omega_rad_s[j - 1] + m->omega_rad_s[j]);
-        int c = 0;
-        while (c < n2 && w2[c] < thr) c++;
-        if (c != j) cnt_ok = 0;
-    }
-    check_int("dsygv count below every gap midpoint = modal count (j = 0..40)", cnt_ok, 1);
-    int st_ok = 1;
-    for (int j = 0; j < n2 - 1; j++) {
-        double thr = 0.5 * (w2[j] + w2[j + 1]);
-        if (fe_sturm(&f2, thr * thr) != j + 1) st_ok = 0;
-    }
-    check_int("Sturm LDL^T count = dsygv count at all FE gaps (840 dofs)", st_ok, 1);
+    check_int("dsygv count below every gap midpoint = modal count (j = 0..40)",
+              fe_bar_count_matches(m->omega_rad_s, NM + 1, w2, n2), 1);
+    check_int("Sturm LDL^T count = dsygv count at all FE gaps (840 dofs)",
+              fe_bar_sturm_matches(&f2, w2), 1);
     free(w1);
     free(w2);
     bp_axialmodes_free(m);
@@ -560,11 +413,12 @@ static void test_fe_extreme(double mp)
         check("create", 1, 0);
         return;
     }
-    fe_chain f1 = fe_make(mp, 20, 200), f2 = fe_make(mp, 40, 400);
+    fe_bar_chain f1 = fe_make(mp, 20, 200), f2 = fe_make(mp, 40, 400);
     double eR = 0.0, tolR = 0.0;
     for (int j = 0; j < 12; j++) {
         double w = m->omega_rad_s[j];
-        double a = fe_omega_bisect(&f1, j + 1, 2.0 * w), b = fe_omega_bisect(&f2, j + 1, 2.0 * w);
+        double a = fe_bar_omega_bisect(&f1, j + 1, 2.0 * w),
+               b = fe_bar_omega_bisect(&f2, j + 1, 2.0 * w);
         eR = fmax(eR, fabs((4.0 * b - a) / 3.0 / w - 1.0));
         tolR = fmax(tolR,
                     pow(fmax(m->kb_rad_m[j] * LB / 20.0, m->kc_rad_m[j] * LC / 200.0), 4) / 1000.0);
@@ -599,11 +453,11 @@ static void test_count(double mp, double w_max)
         double lo = m->omega_rad_s[j - 1], hi = m->omega_rad_s[j], mid = 0.5 * (lo + hi);
         double kh = sqrt(3.0 * (hi - lo) / mid);
         mingap = fmin(mingap, (hi - lo) / mid);
-        fe_chain f = fe_make(mp, (int) fmax(10.0, ceil(LB * mid / cb / kh)),
+        fe_bar_chain f = fe_make(mp, (int) fmax(10.0, ceil(LB * mid / cb / kh)),
                              (int) fmax(50.0, ceil(LC * mid / cc / kh)));
-        if (f.nb > maxb) maxb = f.nb;
-        if (f.nc > maxc) maxc = f.nc;
-        if (fe_sturm(&f, mid * mid) != j) bad++;
+        if (f.n_bar > maxb) maxb = f.n_bar;
+        if (f.n_cable > maxc) maxc = f.n_cable;
+        if (fe_bar_sturm(&f, mid * mid) != j) bad++;
     }
     for (int j = 0; j < n; j++) nbar += m->bar_mass_fraction[j] > 0.5;
     /* the lone clamped-free bar has (j - 1/2) pi cb/lb below w_max for
@@ -613,9 +467,9 @@ static void test_count(double mp, double w_max)
     snprintf(name, sizeof name,
              "mp = %.3g kg: FE count != modal count at %d midpoints < %.0e rad/s", mp, n, w_max);
     check_int(name, bad, 0);
-    fe_chain f0 = fe_make(mp, 10, 50);
+    fe_bar_chain f0 = fe_make(mp, 10, 50);
     snprintf(name, sizeof name, "mp = %.3g kg: FE count below min(omega_1/2, 10 rad/s)", mp);
-    check_int(name, fe_sturm(&f0, pow(fmin(0.5 * m->omega_rad_s[0], 10.0), 2)), 0);
+    check_int(name, fe_bar_sturm(&f0, pow(fmin(0.5 * m->omega_rad_s[0], 10.0), 2)), 0);
     snprintf(name, sizeof name,
              "mp = %.3g kg: bar-dominated modes = clamped-free bar modes < w_max", mp);
     check_int(name, nbar, nbar_free);
@@ -669,7 +523,6 @@ static void test_api(void)
 
 int main(void)
 {
-    gl_init();
     printf(
         "test_axialmodes: Eb = %g Pa, rho_b = %g, mb = %g kg/m, lb = %g m; EcAc = %g N, rho_c = %g,"
         " Ac = %g m^2, lc = %g m, mp = %g kg\n",
@@ -697,6 +550,5 @@ int main(void)
     test_count(mp_for_ratio(1e-6), 2e4);
     test_count(mp_for_ratio(1e6), 2e4);
     test_count(0.0, 2e4);
-    printf("test_axialmodes: %d/%d checks passed\n", n_check - n_fail, n_check);
-    return n_fail ? 1 : 0;
+    return tally_end(&checks, "test_axialmodes");
 }

@@ -7,10 +7,13 @@
 #include "bpsim/cablemodes.h"
 
 #include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+
+#include "support/fe_bar.h"
+#include "support/quad.h"
+#include "support/tally.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -23,22 +26,16 @@
 #define LC    5.0
 #define MP    0.07
 
-static int n_fail = 0, n_check = 0;
+static tally checks; /* this test's count of checks and failures */
 
 static void check(const char *name, double err, double tol)
 {
-    int ok = (err <= tol) && !isnan(err);
-    n_check++;
-    if (!ok) n_fail++;
-    printf("  [%s] %-66s err = %.3e  (tol %.1e)\n", ok ? "PASS" : "FAIL", name, err, tol);
+    tally_err(&checks, name, err, tol);
 }
 
 static void check_int(const char *name, long got, long want)
 {
-    int ok = got == want;
-    n_check++;
-    if (!ok) n_fail++;
-    printf("  [%s] %-66s got %ld, want %ld\n", ok ? "PASS" : "FAIL", name, got, want);
+    tally_int(&checks, name, got, want);
 }
 
 static bp_cable_params params(double mp)
@@ -50,123 +47,13 @@ static bp_cable_params params(double mp)
 /* mp that gives the mass ratio gamma = rho_c Ac lc / mp */
 static double mp_for_ratio(double gamma) { return RHO_C * AREA * LC / gamma; }
 
-/* ---------------------------------------------------------------- quadrature ---------- */
-#define GL_N 10
-static double gl_x[GL_N], gl_w[GL_N];
-
-/* Gauss-Legendre nodes/weights on [-1, 1] by Newton on P_n (Golub-Welsch not needed). */
-static void gl_init(void)
-{
-    for (int i = 0; i < GL_N; i++) {
-        double z = cos(M_PI * (i + 0.75) / (GL_N + 0.5)), dp = 1.0;
-        for (int it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = 0.0;
-            for (int k = 1; k <= GL_N; k++) {
-                double p2 = p1;
-                p1 = p0;
-                p0 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p2) / k;
-            }
-            dp = GL_N * (z * p0 - p1) / (z * z - 1.0);
-            double dz = p0 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-16) break;
-        }
-        gl_x[i] = z;
-        gl_w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-}
-
-/* Composite rule on [0, L] with `panels` panels: nodes r[], weights w[] (size panels*GL_N). */
-static void quad_nodes(double L, int panels, double *r, double *w)
-{
-    double h = L / panels;
-    for (int p = 0; p < panels; p++)
-        for (int i = 0; i < GL_N; i++) {
-            r[p * GL_N + i] = h * (p + 0.5 + 0.5 * gl_x[i]);
-            w[p * GL_N + i] = 0.5 * h * gl_w[i];
-        }
-}
-
 /* ---------------------------------------------------------------- FE chain ------------- */
-/* Fixed at node 0, n uniform 2-node elements, point mass mp at the last node.
- * Element: K = EA/h [1 -1; -1 1], consistent M = rhoA h/6 [2 1; 1 2]. */
-typedef struct {
-    double EA, rhoA, L, mp;
-    int nel;
-} fe_cable;
-
-static void fe_assemble_dense(const fe_cable *f, double *K, double *M)
+/* Fixed at node 0, nel uniform 2-node elements, point mass mp at the last node: the chain of
+ * support/fe_bar.h without the bar. */
+static fe_bar_chain fe_cable(double mp, int nel)
 {
-    int n = f->nel;
-    double h = f->L / n, ke = f->EA / h, me = f->rhoA * h / 6.0;
-    for (int i = 0; i < n * n; i++) K[i] = M[i] = 0.0;
-    for (int e = 0; e < n; e++) { /* element e joins nodes e, e+1; dof = node - 1 */
-        int a = e - 1, b = e;
-        K[b * n + b] += ke;
-        M[b * n + b] += 2.0 * me;
-        if (a >= 0) {
-            K[a * n + a] += ke;
-            M[a * n + a] += 2.0 * me;
-            K[a * n + b] -= ke;
-            K[b * n + a] -= ke;
-            M[a * n + b] += me;
-            M[b * n + a] += me;
-        }
-    }
-    M[(n - 1) * n + (n - 1)] += f->mp;
-}
-
-/* Number of eigenvalues of K - lambda M below lambda: negative pivots of the tridiagonal
- * LDL^T (Sylvester's law of inertia; M is positive definite). */
-static long fe_sturm(const fe_cable *f, double lambda)
-{
-    int n = f->nel;
-    double h = f->L / n, ke = f->EA / h, me = f->rhoA * h / 6.0;
-    double a_in = 2.0 * (ke - 2.0 * lambda * me), a_end = ke - 2.0 * lambda * me - lambda * f->mp;
-    double b = -ke - lambda * me, b2 = b * b, d = 0.0;
-    long neg = 0;
-    for (int i = 1; i <= n; i++) {
-        double a = (i < n) ? a_in : a_end;
-        d = (i == 1) ? a : a - b2 / d;
-        if (d == 0.0) d = 1e-300;
-        if (d < 0.0) neg++;
-    }
-    return neg;
-}
-
-/* j-th (1-based) FE eigenvalue as an angular frequency, by bisection on the Sturm count. */
-static double fe_omega_bisect(const fe_cable *f, int j, double w_lo, double w_hi)
-{
-    double lo = w_lo * w_lo, hi = w_hi * w_hi;
-    while (fe_sturm(f, hi) < j) hi *= 2.0;
-    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; it++) {
-        double mid = 0.5 * (lo + hi);
-        if (fe_sturm(f, mid) >= j)
-            hi = mid;
-        else
-            lo = mid;
-    }
-    return sqrt(0.5 * (lo + hi));
-}
-
-static int fe_dsygv(const fe_cable *f, double *w_out)
-{
-    int n = f->nel;
-    double *K = malloc(sizeof(double) * n * n), *M = malloc(sizeof(double) * n * n);
-    double *ev = malloc(sizeof(double) * n);
-    if (!K || !M || !ev) {
-        free(K);
-        free(M);
-        free(ev);
-        return -1;
-    }
-    fe_assemble_dense(f, K, M);
-    lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', n, K, n, M, n, ev);
-    for (int i = 0; i < n; i++) w_out[i] = sqrt(ev[i]);
-    free(K);
-    free(M);
-    free(ev);
-    return (int) info;
+    fe_bar_chain f = {0.0, 0.0, 0.0, EA_N, RHO_C * AREA, LC, mp, 0, nel};
+    return f;
 }
 
 /* ---------------------------------------------------------------- reference root ------- */
@@ -306,11 +193,11 @@ static void test_integrals(double gamma, int n)
     }
     printf("integrals by Gauss-Legendre quadrature (200 panels x %d points), gamma = %.3g, %d "
            "modes:\n",
-           GL_N, m->mass_ratio, n);
-    const int P = 200, Q = P * GL_N;
+           QUAD_GL_N, m->mass_ratio, n);
+    const int P = 200, Q = P * QUAD_GL_N;
     double *r = malloc(sizeof(double) * Q), *w = malloc(sizeof(double) * Q);
     double *psi = malloc(sizeof(double) * Q * n);
-    quad_nodes(LC, P, r, w);
+    quad_composite(LC, P, r, w);
     for (int j = 0; j < n; j++)
         for (int q = 0; q < Q; q++) psi[j * Q + q] = sin(m->k_rad_m[j] * r[q]); /* Eq. (25) */
     double rhoA = RHO_C * AREA, mp = p.mass_kg;
@@ -418,10 +305,9 @@ static void test_fe_dsygv(void)
         check("create", 1, 0);
         return;
     }
-    fe_cable f1 = {EA_N, RHO_C * AREA, LC, MP, 200}, f2 = f1;
-    f2.nel = 400;
+    fe_bar_chain f1 = fe_cable(MP, 200), f2 = fe_cable(MP, 400);
     double *w1 = malloc(sizeof(double) * 200), *w2 = malloc(sizeof(double) * 400);
-    int info = fe_dsygv(&f1, w1) | fe_dsygv(&f2, w2);
+    int info = fe_bar_dsygv(&f1, w1) | fe_bar_dsygv(&f2, w2);
     check_int("dsygv info", info, 0);
     double eraw = 0.0, emin = INFINITY, eR = 0.0, tolR = 0.0;
     double h1 = LC / 200.0, h2 = LC / 400.0;
@@ -443,22 +329,11 @@ static void test_fe_dsygv(void)
     check_int("400 elements: 0 <= omega_FE/omega - 1 <= 1.5 (kh)^2/24, all 25 modes", raw_ok, 1);
     check("Richardson 200/400 elements vs modal omega (max rel, 25 modes)", eR, tolR + 1e-11);
     /* dsygv count below each gap midpoint equals the modal count */
-    int cnt_ok = 1;
-    for (int j = 0; j <= 25; j++) {
-        double thr =
-            (j == 0) ? 0.5 * m->omega_rad_s[0] : 0.5 * (m->omega_rad_s[j - 1] + m->omega_rad_s[j]);
-        int c = 0;
-        while (c < 400 && w2[c] < thr) c++;
-        if (c != j) cnt_ok = 0;
-    }
-    check_int("dsygv count below every gap midpoint = modal count (j = 0..25)", cnt_ok, 1);
-    /* the Sturm count used below agrees with dsygv on the same mesh, at all 400 gaps */
-    int st_ok = 1;
-    for (int j = 0; j < 399; j++) {
-        double thr = 0.5 * (w2[j] + w2[j + 1]);
-        if (fe_sturm(&f2, thr * thr) != j + 1) st_ok = 0;
-    }
-    check_int("Sturm LDL^T count = dsygv count at all 399 FE gaps (400 elements)", st_ok, 1);
+    check_int("dsygv count below every gap midpoint = modal count (j = 0..25)",
+              fe_bar_count_matches(m->omega_rad_s, 26, w2, 400), 1);
+    /* the Sturm count used below agrees with dsygv on the same mesh, at all 399 gaps */
+    check_int("Sturm LDL^T count = dsygv count at all 399 FE gaps (400 elements)",
+              fe_bar_sturm_matches(&f2, w2), 1);
     free(w1);
     free(w2);
     bp_cablemodes_free(m);
@@ -474,13 +349,12 @@ static void test_fe_extreme(double gamma)
         check("create", 1, 0);
         return;
     }
-    fe_cable f1 = {EA_N, RHO_C * AREA, LC, p.mass_kg, 200}, f2 = f1;
-    f2.nel = 400;
+    fe_bar_chain f1 = fe_cable(p.mass_kg, 200), f2 = fe_cable(p.mass_kg, 400);
     double eR = 0.0, tolR = 0.0;
     for (int j = 0; j < 12; j++) {
         double w = m->omega_rad_s[j];
-        double a = fe_omega_bisect(&f1, j + 1, 0.0, 2.0 * w),
-               b = fe_omega_bisect(&f2, j + 1, 0.0, 2.0 * w);
+        double a = fe_bar_omega_bisect(&f1, j + 1, 2.0 * w),
+               b = fe_bar_omega_bisect(&f2, j + 1, 2.0 * w);
         eR = fmax(eR, fabs((4.0 * b - a) / 3.0 / w - 1.0));
         tolR = fmax(tolR, pow(m->k_rad_m[j] * LC / 200.0, 4) / 1000.0);
     }
@@ -512,15 +386,14 @@ static void test_count(double gamma, double w_max)
         return;
     }
     int bad = 0, maxnel = 0;
-    fe_cable f = {EA_N, RHO_C * AREA, LC, p.mass_kg, 0};
-    f.nel = 50;
-    long c0 = fe_sturm(&f, 0.25 * m->omega_rad_s[0] * m->omega_rad_s[0]);
+    fe_bar_chain f = fe_cable(p.mass_kg, 50);
+    long c0 = fe_bar_sturm(&f, 0.25 * m->omega_rad_s[0] * m->omega_rad_s[0]);
     for (int j = 1; j <= J; j++) {
         double lo = m->omega_rad_s[j - 1], hi = m->omega_rad_s[j], mid = 0.5 * (lo + hi);
         double kh = sqrt(3.0 * (hi - lo) / mid), k = mid / c;
-        f.nel = (int) fmax(50.0, ceil(LC * k / kh));
-        if (f.nel > maxnel) maxnel = f.nel;
-        if (fe_sturm(&f, mid * mid) != j) bad++;
+        f.n_cable = (int) fmax(50.0, ceil(LC * k / kh));
+        if (f.n_cable > maxnel) maxnel = f.n_cable;
+        if (fe_bar_sturm(&f, mid * mid) != j) bad++;
     }
     char name[160];
     snprintf(name, sizeof name, "gamma = %.3g: FE count below omega_1/2", m->mass_ratio);
@@ -577,7 +450,6 @@ static void test_api(void)
 
 int main(void)
 {
-    gl_init();
     printf("test_cablemodes: EcAc = %g N, rho_c = %g kg/m^3, Ac = %g m^2, lc = %g m, mp = %g kg\n",
            EA_N, RHO_C, AREA, LC, MP);
     test_api();
@@ -593,6 +465,5 @@ int main(void)
     test_count(RHO_C * AREA * LC / MP, 1e5);
     test_count(1e-6, 2e4);
     test_count(1e6, 2e4);
-    printf("test_cablemodes: %d/%d checks passed\n", n_check - n_fail, n_check);
-    return n_fail ? 1 : 0;
+    return tally_end(&checks, "test_cablemodes");
 }

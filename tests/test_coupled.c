@@ -34,45 +34,21 @@
 #include "bpsim/run.h"
 #include "bpsim/solver.h"
 #include "support/check.h"
+#include "support/paper_case.h"
 
+/* the paper case (support/paper_case.h) as type = coupled with cable model cm */
 static bp_case paper_case(double ab, bp_cable_model cm)
 {
-    bp_case c;
-    bp_case_defaults(&c);
-    c.EI_Nm2 = 57.4;
-    c.length_m = 5.0;
-    c.mass_per_length_kg_m = 0.7;
-    c.mass_kg = 0.07;
-    c.cable_length_m = 5.0;
-    c.amplitude_m = ab;
-    c.frequency_hz = 0.4;
-    c.decay_1_s = 0.3;
-    c.EA_N = 44.5;
-    c.cable_density_kg_m3 = 1100.0;
-    c.type = BP_MODEL_COUPLED;
+    bp_case c = bp_test_paper_case(BP_MODEL_COUPLED, ab);
     c.cable_model = cm;
-    c.t_end_s = 20.0;
-    c.dt_s = 0.01;
-    snprintf(c.path, sizeof c.path, "test");
-    snprintf(c.name, sizeof c.name, "test");
     return c;
-}
-
-static int validate(bp_case *c)
-{
-    bp_case_error e;
-    if (bp_case_validate(c, 0, &e)) {
-        bp_case_error_print(&e, stdout);
-        return -1;
-    }
-    return 0;
 }
 
 static bp_model *create(bp_case *c)
 {
     char err[512];
     bp_model *m = NULL;
-    if (validate(c) || bp_coupled_create(c, &m, err, sizeof err)) {
+    if (bp_test_validate(c) || bp_coupled_create(c, &m, err, sizeof err)) {
         printf("create: %s\n", err);
         return NULL;
     }
@@ -244,7 +220,7 @@ static int run_linear(bp_case c, int modes, bp_run_result *r)
     c.flex_modes = modes;
     char err[512];
     bp_model *m = NULL;
-    if (validate(&c) || bp_model_create(&c, &m, err, sizeof err))
+    if (bp_test_validate(&c) || bp_model_create(&c, &m, err, sizeof err))
         return -1;
     int rc = bp_run(&c, m, r, err, sizeof err);
     bp_model_free(m);

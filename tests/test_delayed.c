@@ -22,33 +22,20 @@
 #include "bpsim/model.h"
 #include "bpsim/run.h"
 #include "support/check.h"
+#include "support/paper_case.h"
 
 enum { C_T, C_WL = 2, C_Q = 7, C_FC = 8, C_DTC = 9, C_DQ = 10, C_DWL = 11 };
 
+/* paper Fig. 8: the paper case (support/paper_case.h) at a_b = 0.1 m, 0-10 s */
 static bp_case fig8(double delay_s)
 {
-    bp_case c;
-    bp_case_defaults(&c);
-    c.type = BP_MODEL_DELAYED;
-    c.EI_Nm2 = 57.4;
-    c.length_m = 5.0;
-    c.mass_per_length_kg_m = 0.7;
-    c.mass_kg = 0.07;
-    c.cable_length_m = 5.0;
-    c.EA_N = 44.5;
-    c.cable_density_kg_m3 = 1100.0;
-    c.amplitude_m = 0.10;
-    c.frequency_hz = 0.4;
-    c.decay_1_s = 0.3;
+    bp_case c = bp_test_paper_case(BP_MODEL_DELAYED, 0.10);
     c.delay_s = delay_s;
     c.t_end_s = 10.0;
     c.dt_s = 0.001;
     c.rtol = 1e-9;
     c.atol = 1e-13;
-    snprintf(c.path, sizeof c.path, "test");
-    bp_case_error e;
-    if (bp_case_validate(&c, 0, &e))
-        bp_case_error_print(&e, stdout);
+    bp_test_validate(&c);
     return c;
 }
 

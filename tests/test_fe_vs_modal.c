@@ -24,27 +24,18 @@
 #include "bpsim/run.h"
 #include "support/check.h"
 #include "support/fe_beam.h"
+#include "support/paper_case.h"
 
 #define NT 201   /* every 0.1 s over 0..20 s */
 
+/* the paper case (support/paper_case.h), time-exact, output every 0.1 s */
 static bp_case paper_case(int paper_nb, bp_initial_state init)
 {
-    bp_case c;
-    bp_case_defaults(&c);
-    c.EI_Nm2 = 57.4;
-    c.length_m = 5.0;
-    c.mass_per_length_kg_m = 0.7;
-    c.mass_kg = 0.07;
-    c.cable_length_m = 5.0;
-    c.amplitude_m = 0.01;
-    c.frequency_hz = 0.4;
-    c.decay_1_s = 0.3;
-    c.t_end_s = 20.0;
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
     c.dt_s = 0.1;
     c.method = BP_METHOD_EXACT;
     c.paper_nb = paper_nb;
     c.initial_state = init;
-    snprintf(c.path, sizeof c.path, "test");
     return c;
 }
 

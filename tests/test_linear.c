@@ -20,27 +20,7 @@
 #include "bpsim/model.h"
 #include "bpsim/run.h"
 #include "support/check.h"
-
-static bp_case paper_case(void)
-{
-    bp_case c;
-    bp_case_defaults(&c);
-    c.EI_Nm2 = 57.4;
-    c.length_m = 5.0;
-    c.mass_per_length_kg_m = 0.7;
-    c.mass_kg = 0.07;
-    c.cable_length_m = 5.0;
-    c.amplitude_m = 0.01;
-    c.frequency_hz = 0.4;
-    c.decay_1_s = 0.3;
-    c.t_end_s = 20.0;
-    c.dt_s = 0.01;
-    snprintf(c.path, sizeof c.path, "test");
-    bp_case_error e;
-    if (bp_case_validate(&c, 0, &e))
-        bp_case_error_print(&e, stdout);
-    return c;
-}
+#include "support/paper_case.h"
 
 /* Duhamel by composite Gauss-Legendre: q(t) = hom(t) + int_0^t h(t - s) F(s) ds, with
  * h the damped impulse response and F = c0 f + c1 f'. */
@@ -124,7 +104,7 @@ int main(void)
     }
 
     /* 2-3. CVODE vs the closed form on the paper case */
-    bp_case c = paper_case();
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
     c.method = BP_METHOD_EXACT;
     bp_run_result ex;
     CHECK("exact run", run_case(&c, &ex) == 0);
@@ -178,7 +158,7 @@ int main(void)
     /* base stop at t_s = 7.3 s and modal damping: the re-initialised integration against
      * the closed form, which continues b, b' through t_s and decays freely after */
     {
-        bp_case d = paper_case();
+        bp_case d = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
         d.duration_s = 7.3;
         d.damping_ratio = 0.01;
         d.method = BP_METHOD_EXACT;
@@ -199,7 +179,7 @@ int main(void)
 
     /* 4. initial states */
     {
-        bp_case d = paper_case();
+        bp_case d = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
         d.method = BP_METHOD_EXACT;
         bp_run_result r;
         run_case(&d, &r);

@@ -33,28 +33,22 @@
 #include "bpsim/model.h"
 #include "bpsim/run.h"
 #include "support/check.h"
+#include "support/fe_bar.h"
+#include "support/paper_case.h"
 
+/* the paper case's cable and mass (support/paper_case.h), for the independent solutions */
 static const double EA = 44.5, RHO = 1100.0, AREA = 7.0686e-6, LC = 5.0, MP = 0.07, G = 9.81;
 
+/* the paper case; the prescribed swing has no base motion (a_b = 0), and of the beam only
+ * lb and mb enter, as the bar of type = axial */
 static bp_case swing_case(bp_model_type type, double phi_mx, double t_end)
 {
-    bp_case c;
-    bp_case_defaults(&c);
-    c.type = type;
-    c.length_m = 5.0;
-    c.mass_per_length_kg_m = 0.7;
-    c.mass_kg = MP;
-    c.cable_length_m = LC;
-    c.g_m_s2 = G;
-    c.EA_N = EA;
-    c.cable_density_kg_m3 = RHO;
-    c.area_m2 = AREA;
+    bp_case c = bp_test_paper_case(type, 0.0);
     c.swing_amplitude_rad = phi_mx;
     c.t_end_s = t_end;
     c.dt_s = 0.001;
     c.rtol = 1e-10;
     c.atol = 1e-15;
-    snprintf(c.path, sizeof c.path, "test");
     return c;
 }
 
@@ -130,25 +124,13 @@ typedef struct { int n; double *K, *M; int tip_bar, mid_bar; } fe_axial;
 
 static void fe_axial_build(fe_axial *fe, int nb, int nc, double EbAb, double mb, double lb)
 {
-    int nn = nb + nc;                /* free nodes: bar 1..nb (node nb = junction), cable */
+    /* free nodes: bar 1..nb (node nb = junction), cable (support/fe_bar.h) */
+    fe_bar_chain ch = {EbAb, mb, lb, EA, RHO * AREA, LC, MP, nb, nc};
+    int nn = fe_bar_ndof(&ch);
     fe->n = nn;
-    fe->K = calloc((size_t)nn * nn, sizeof(double));
-    fe->M = calloc((size_t)nn * nn, sizeof(double));
-    for (int e = 0; e < nb + nc; ++e) {
-        int bar = e < nb;
-        double h = bar ? lb / nb : LC / nc, k = (bar ? EbAb : EA) / h;
-        double m = (bar ? mb : RHO * AREA) * h;
-        int a = e - 1, b = e;       /* free-node indices; node -1 is the clamp */
-        int idx[2] = {a, b};
-        double ke[2][2] = {{k, -k}, {-k, k}}, me[2][2] = {{m / 3, m / 6}, {m / 6, m / 3}};
-        for (int p = 0; p < 2; ++p)
-            for (int q = 0; q < 2; ++q)
-                if (idx[p] >= 0 && idx[q] >= 0) {
-                    fe->K[idx[p] + (size_t)nn * idx[q]] += ke[p][q];
-                    fe->M[idx[p] + (size_t)nn * idx[q]] += me[p][q];
-                }
-    }
-    fe->M[(nn - 1) + (size_t)nn * (nn - 1)] += MP;
+    fe->K = malloc(sizeof(double) * nn * nn);
+    fe->M = malloc(sizeof(double) * nn * nn);
+    fe_bar_assemble_dense(&ch, fe->K, fe->M);
     fe->tip_bar = nb - 1;
     fe->mid_bar = nb / 2 - 1;      /* node at lb/2 (nb even) */
 }
