@@ -232,7 +232,8 @@ if command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1; then
   MPIBIN=${BPSIM_MPI_BIN:-}
   if [ -z "$MPIBIN" ]; then
     # a separate build directory (kept between runs, so this is incremental)
-    make -s -C "$root" MPI=1 BUILD=build-mpi build-mpi/bpsim >"$tmp/mpimake" 2>&1 || cat "$tmp/mpimake"
+    # a plain (unsanitized) MPI build even under make sanitize: OpenMPI and ASan do not mix
+    env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -C "$root" MPI=1 BUILD=build-mpi XCFLAGS= build-mpi/bpsim >"$tmp/mpimake" 2>&1 || cat "$tmp/mpimake"
     MPIBIN="$root/build-mpi/bpsim"
   fi
   if [ -x "$MPIBIN" ] && ldd "$MPIBIN" | grep -q libmpi; then
