@@ -1,0 +1,54 @@
+#!/bin/sh
+# scripts/bench.sh - `make bench`: builds bpsim and the minimal CVODE drivers of tests/bench/
+# (the floor), installs Debian's python3-scipy when it is missing (the SciPy peers of
+# scripts/peer/), then runs every measurement of scripts/peer/bench.py: ratios measured in
+# this one run, best of >= 3 interleaved repetitions.  Writes out/bench/bench.md (and prints
+# it).  About 6-10 minutes on 2 cores; not part of `make check`.
+#
+#   sh scripts/bench.sh [--quick] [--reps N]
+# Environment: BUILD (default build), CC (gcc), BENCH_OUT (out/bench), and the BENCH_*
+# knobs of scripts/peer/bench.py (BENCH_FIG8_T_END, BENCH_SWEEP_POINTS,
+# BENCH_SWEEP_CVODE_POINTS, BENCH_SCIPY_RUN_MAX_S).
+set -eu
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build}
+CC=${CC:-gcc}
+OUT=${BENCH_OUT:-out/bench}
+PY=/usr/bin/python3     # Debian's interpreter: python3-scipy is installed for it
+
+# the Makefile's flags and libraries
+CPPFLAGS="-Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
+CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wstrict-prototypes \
+-Wmissing-prototypes -Wformat=2 -Wundef -Wvla"
+LDLIBS="-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+-lsundials_sunlinsoldense -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
+-lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint -llapacke -lopenblas \
+-linih -lcjson -lm"
+
+echo "bench: building $BUILD/bpsim"
+if ! make --no-print-directory BUILD="$BUILD" "$BUILD/bpsim" "$BUILD/libbpsim.a" >/dev/null; then
+    # the work tree may be mid-edit: measure the last good build rather than nothing
+    if [ -x "$BUILD/bpsim" ] && [ -f "$BUILD/libbpsim.a" ]; then
+        echo "bench: WARNING: the build failed; measuring the existing $BUILD/bpsim" >&2
+    else
+        echo "bench: the build failed and there is no $BUILD/bpsim to measure" >&2
+        exit 1
+    fi
+fi
+mkdir -p "$BUILD/bench"
+for src in tests/bench/*.c; do
+    exe="$BUILD/bench/$(basename "$src" .c)"
+    if [ ! -x "$exe" ] || [ "$src" -nt "$exe" ] || [ "$BUILD/libbpsim.a" -nt "$exe" ]; then
+        # shellcheck disable=SC2086
+        $CC $CPPFLAGS $CFLAGS "$src" "$BUILD/libbpsim.a" $LDLIBS -o "$exe"
+    fi
+done
+
+if ! dpkg-query -W -f='${Status}' python3-scipy 2>/dev/null | grep -q 'ok installed'; then
+    echo "bench: installing python3-scipy (the SciPy peers)"
+    if ! DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-scipy; then
+        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-scipy
+    fi
+fi
+
+exec "$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
