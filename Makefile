@@ -108,6 +108,11 @@ sanitize: deps
 	  XCFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
 	  test
 
+# Benchmarks (not part of check; about 4 min on 2 cores): ratios measured in one run,
+# best of >= 3 interleaved repetitions -> out/bench/bench.md (docs/bench.md)
+bench: deps
+	BUILD=$(BUILD) CC=$(CC) sh scripts/bench.sh
+
 # Every shipped case under valgrind (modes-* cases through `modes`, the others through `run`).
 valgrind: deps
 	$(MAKE) --no-print-directory $(BIN)

@@ -155,7 +155,11 @@ static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, do
                 .n_delays = m->n_delays, .delays_s = m->delays_s,
                 .n_sources = m->n_breaks, .sources_s = m->breaks_s,
                 .at_source = dde_source, .source_user = m,
-                .output = dde_output, .output_user = &x};
+                .output = dde_output, .output_user = &x,
+                /* BDF (order <= 5) is served by the quintic history without the per-step
+                 * check against CVODE's dense output (make bench: 2.5x faster on the
+                 * Fig. 8 case, errors unchanged); Adams (order up to 12) keeps it. */
+                .hist_max_halvings = c->method == BP_METHOD_BDF ? -1 : 0};
     bp_solver_opts opts = bp_solver_opts_from_case(c);
     bp_dde_stats st;
     memset(&st, 0, sizeof st);

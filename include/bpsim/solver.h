@@ -39,9 +39,10 @@ typedef struct {
 
 typedef struct bp_solver bp_solver;
 
-/* States below this count use the dense solver when linear_solver = auto (bench-measured
- * crossover, DESIGN.md §8: KLU wins from about 10 states). */
-#define BP_AUTO_DENSE_MAX 8
+/* States up to this count use the dense solver when linear_solver = auto.  Measured by
+ * make bench (docs/bench.md): dense is > 5 % faster only at <= 4 states, KLU > 5 % faster
+ * from 10 states on; the fitted crossover is at 5-6 states. */
+#define BP_AUTO_DENSE_MAX 6
 
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c);
 
