@@ -67,3 +67,38 @@ void bp_exact_eval(const bp_exact_osc *o, double t_s, double *q, double *v)
     if (q) *q = h * (o->As * c + o->Bs * sn);
     if (v) *v = h * ((-z * w * o->As + wd * o->Bs) * c + (-z * w * o->Bs - wd * o->As) * sn);
 }
+
+void bp_exact_cursor_start(const bp_exact_osc *o, double t_s, double dt_s, bp_exact_cursor *c)
+{
+    double w = o->omega_rad_s, z = o->zeta, wd = w * sqrt(1.0 - z * z);
+    double complex lam = -z * w + I * wd, s = -o->base.decay_1_s + I * o->base.omega_b_rad_s;
+    c->t = t_s;
+    c->dt = dt_s;
+    c->after = t_s >= o->base.duration_s;
+    double tau = c->after ? t_s - o->base.duration_s : t_s;
+    double complex W = c->after ? 0.0 : cexp(s * t_s), U = cexp(lam * tau);
+    double complex E = cexp(s * dt_s), R = cexp(lam * dt_s);
+    c->wr = creal(W); c->wi = cimag(W);
+    c->ur = creal(U); c->ui = cimag(U);
+    c->er = creal(E); c->ei = cimag(E);
+    c->rr = creal(R); c->ri = cimag(R);
+}
+
+void bp_exact_cursor_eval(const bp_exact_osc *o, const bp_exact_cursor *c, double *q, double *v)
+{
+    double w = o->omega_rad_s, z = o->zeta, wd = w * sqrt(1.0 - z * z);
+    double complex lam = -z * w + I * wd, s = -o->base.decay_1_s + I * o->base.omega_b_rad_s;
+    double complex W = c->wr + I * c->wi, U = c->ur + I * c->ui;
+    double complex C = c->after ? o->As - I * o->Bs : o->A - I * o->B;
+    double complex P = c->after ? 0.0 : o->pr + I * o->pi;
+    if (q) *q = cimag(P * W) + creal(C * U);
+    if (v) *v = cimag(P * s * W) + creal(C * lam * U);
+}
+
+void bp_exact_cursor_next(bp_exact_cursor *c)
+{
+    double wr = c->wr * c->er - c->wi * c->ei, wi = c->wr * c->ei + c->wi * c->er;
+    double ur = c->ur * c->rr - c->ui * c->ri, ui = c->ur * c->ri + c->ui * c->rr;
+    c->wr = wr; c->wi = wi; c->ur = ur; c->ui = ui;
+    c->t += c->dt;
+}

@@ -35,6 +35,9 @@ typedef struct {
     double mp_kg, lc_m, omega_o;
     int pendulum;
     bp_exact_osc *exact;   /* closed form of each mode (NULL if not available)          */
+    bp_exact_cursor *cur;  /* per-mode marching cursors on the output grid               */
+    double cur_t_prev;     /* time of the previous exact_state call (NAN: none)          */
+    int cur_ok;            /* the cursors sit at the previous call's time              */
     bp_modalblock flex;    /* the flexural block of the state vector                  */
 } linear_impl;
 
@@ -113,13 +116,33 @@ static int linear_at_break(bp_model *m, int k, double t, double *y)
     return 0;
 }
 
+/* The closed form at t.  Successive calls on a uniform grid (the run loop's output grid)
+ * march the cursors of exact.h; any other time (a snapshot off the grid, the stop at t_s,
+ * the first calls) restarts them from the direct evaluation. */
 static int linear_exact(bp_model *m, double t, double *y)
 {
     linear_impl *L = m->impl;
     if (!L->exact)
         return -1;
-    for (int j = 0; j < L->modes->n; ++j)
-        bp_exact_eval(&L->exact[j], t, &y[L->flex.off + 2 * j], &y[L->flex.off + 2 * j + 1]);
+    int n = L->modes->n;
+    double ts = L->exact[0].base.duration_s;
+    const bp_exact_cursor *c0 = &L->cur[0];
+    int march = L->cur_ok && fabs(t - (c0->t + c0->dt)) <= 1e-9 * fmax(1.0, fabs(t)) &&
+                ((t >= ts) == c0->after) && c0->dt > 0.0;
+    for (int j = 0; j < n; ++j) {
+        double *q = &y[L->flex.off + 2 * j], *v = q + 1;
+        if (march) {
+            bp_exact_cursor_next(&L->cur[j]);
+            L->cur[j].t = t;
+            bp_exact_cursor_eval(&L->exact[j], &L->cur[j], q, v);
+        } else {
+            bp_exact_eval(&L->exact[j], t, q, v);
+            if (isfinite(L->cur_t_prev) && t > L->cur_t_prev)
+                bp_exact_cursor_start(&L->exact[j], t, t - L->cur_t_prev, &L->cur[j]);
+        }
+    }
+    L->cur_ok = march || (isfinite(L->cur_t_prev) && t > L->cur_t_prev);
+    L->cur_t_prev = t;
     return 0;
 }
 
@@ -131,6 +154,7 @@ static void linear_destroy(bp_model *m)
     bp_flexmodes_free(L->modes);
     free(L->nb_over_njj);
     free(L->exact);
+    free(L->cur);
     free(L);
 }
 
@@ -171,7 +195,9 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
     L->nb_over_njj = calloc((size_t)n, sizeof(double));
     m->y0 = calloc((size_t)2 * n, sizeof(double));
     L->exact = calloc((size_t)n, sizeof(bp_exact_osc));
-    if (!L->nb_over_njj || !m->y0 || !L->exact) {
+    L->cur = calloc((size_t)n, sizeof(bp_exact_cursor));
+    L->cur_t_prev = NAN;
+    if (!L->nb_over_njj || !m->y0 || !L->exact || !L->cur) {
         bp_model_free(m);
         return -1;
     }

@@ -177,6 +177,37 @@ int main(void)
         bp_run_result_free(&e2);
     }
 
+    /* the marching evaluation of the run loop's exact path (exact.h cursors) against the
+     * direct closed form, over 20 s on the output grid and across a base stop */
+    {
+        bp_case d = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+        d.duration_s = 7.305;
+        d.damping_ratio = 0.01;
+        d.method = BP_METHOD_EXACT;
+        bp_model *m;
+        char err[256];
+        bp_model_create(&d, &m, err, sizeof err);
+        const bp_base base = {d.amplitude_m, 2 * M_PI * d.frequency_hz, d.decay_1_s, d.duration_s};
+        double *y = calloc((size_t)m->layout.n, sizeof(double)), worst = 0.0, scale = 0.0;
+        for (int i = 0; i <= 2000; ++i) {
+            double t = 0.01 * i;
+            m->exact_state(m, t, y);
+            for (int j = 0; j < m->flex->n; ++j) {
+                double w = m->flex->omega_rad_s[j], nb = m->flex->Nbj_kg[j] / m->flex->Njj_kg[j];
+                bp_exact_osc o;
+                bp_exact_init(&o, &base, w, 0.01, nb * w * w, 2 * 0.01 * w * nb, 0.0,
+                              nb * 0.01 * 2 * M_PI * 0.4);
+                double q, v;
+                bp_exact_eval(&o, t, &q, &v);
+                worst = fmax(worst, fabs(q - y[2 * j]));
+                scale = fmax(scale, fabs(q));
+            }
+        }
+        CHECK_ABS("marching closed form = direct closed form (rel)", worst / scale, 0.0, 1e-11);
+        free(y);
+        bp_model_free(m);
+    }
+
     /* 4. initial states */
     {
         bp_case d = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);

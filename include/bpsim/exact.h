@@ -23,4 +23,23 @@ int bp_exact_init(bp_exact_osc *o, const bp_base *base, double omega_rad_s, doub
 /* q(t) and q'(t) (either pointer may be NULL). */
 void bp_exact_eval(const bp_exact_osc *o, double t_s, double *q, double *v);
 
+/* Marching on a uniform grid t, t + dt, t + 2 dt, ... (the output grid of a run): with
+ * W = e^{s t} and U = e^{lambda t}, lambda = -zeta w + i w_d, the solution is
+ * q = Im(P W) + Re(C U), so each step is two complex multiplications instead of the
+ * exponentials and sines of bp_exact_eval (17x faster; the rounding grows like n eps).
+ * A cursor never marches across t_s: bp_exact_cursor_start again there. */
+typedef struct {
+    double t, dt;
+    double wr, wi, ur, ui;     /* W and U at t                                        */
+    double er, ei, rr, ri;     /* e^{s dt} and e^{lambda dt}                          */
+    int after;                 /* 1: t >= t_s (free decay from the state at t_s)      */
+} bp_exact_cursor;
+
+/* Position the cursor at t with step dt. */
+void bp_exact_cursor_start(const bp_exact_osc *o, double t_s, double dt_s, bp_exact_cursor *c);
+/* q(t), q'(t) at the cursor. */
+void bp_exact_cursor_eval(const bp_exact_osc *o, const bp_exact_cursor *c, double *q, double *v);
+/* Advance the cursor by dt. */
+void bp_exact_cursor_next(bp_exact_cursor *c);
+
 #endif
