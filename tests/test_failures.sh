@@ -1,0 +1,296 @@
+#!/bin/sh
+# test_failures.sh - failure handling as users meet it (issue 6, §3), beyond test_cli.sh:
+#   - solver failures (max_steps too small; a right-hand side that overflows from a
+#     valid-looking case): exit 3 with the CVODE flag, the time reached and a hint, and
+#     the output directory untouched (earlier results kept byte for byte, no temporaries);
+#   - tolerances: below the floor refused (exit 2), at the floor a run succeeds
+#     (CV_TOO_MUCH_ACC cannot be reached from a case file, see test_failures.c);
+#   - physically invalid or degenerate cases: refused with the key, value and range, or
+#     computed (kappa_o at a coalescence point, a mode at w~ = 1) without NaN;
+#   - unwritable outputs as root (chmod does not stop root): a path under a regular file,
+#     /proc, a full disk (/dev/full behind the temporary name, a 16 KB tmpfs when mount is
+#     allowed), a read-only tmpfs, a read-only directory for an unprivileged user (setpriv):
+#     exit 4, a clear message, nothing committed, no temporaries left;
+#   - SIGINT / SIGTERM during the integration and during the writing of the files.
+# Checks marked XFAIL reproduce bugs reported but not fixed yet: they do not fail the test
+# unless BP_STRICT=1 (an XPASS means the bug looks fixed: make it a plain check).
+set -u
+BPSIM=${BPSIM:-build/bpsim}
+case $BPSIM in /*) ;; *) BPSIM=$(pwd)/$BPSIM;; esac
+tmp=$(mktemp -d)
+mounted=""
+cleanup() {
+  for m in $mounted; do umount "$m" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+fail=0; n=0; xf=0; xp=0
+
+ok()   { n=$((n+1)); echo "  ok   $1"; }
+bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
+skip() { echo "  skip $1"; }
+
+# xfail BUG DESCRIPTION STATUS(0 = the check passed)
+xfail() {
+  if [ "${BP_STRICT:-0}" != 0 ]; then
+    if [ "$3" -eq 0 ]; then ok "$2"; else bad "$2 (bug $1)"; fi
+  elif [ "$3" -eq 0 ]; then xp=$((xp+1)); echo "  XPASS $2 (bug $1 looks fixed: make it a plain check)"
+  else xf=$((xf+1)); echo "  XFAIL $2 (bug $1, reported, not fixed yet)"; fi
+}
+
+# run_expect CODE "PATTERN" -- command... : sets $rc, $tmp/out, $tmp/err; returns 0 when
+# the exit status is CODE and stderr contains PATTERN (a fixed string)
+run_expect() {
+  code=$1; pat=$2; shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  [ "$rc" -eq "$code" ] || return 1
+  [ -z "$pat" ] || grep -qF -- "$pat" "$tmp/err"
+}
+expect() {   # expect CODE "PATTERN" DESCRIPTION -- command...
+  c=$1; p=$2; w=$3; shift 3
+  if run_expect "$c" "$p" "$@"; then ok "$w (exit $c)"
+  else bad "$w: exit $rc, want $c with '$p': $(head -c 300 "$tmp/err")"; fi
+}
+# no_outputs DIR: neither results nor temporaries in DIR (which may not exist)
+no_outputs() {
+  [ -d "$1" ] || return 0
+  [ -z "$(ls -A "$1" 2>/dev/null)" ]
+}
+no_temporaries() { ! ls -A "$1" 2>/dev/null | grep -q '\.tmp\.'; }
+
+good="$tmp/good.ini"
+cat > "$good" <<'EOF'
+[beam]
+EI_Nm2 = 57.4
+length_m = 5
+mass_per_length_kg_m = 0.7
+[pendulum]
+mass_kg = 0.07
+length_m = 5
+[cable]
+EA_N = 44.5
+density_kg_m3 = 1100
+modes = 6
+[base]
+amplitude_m = 0.01
+frequency_hz = 0.4
+decay_1_s = 0.3
+[solver]
+t_end_s = 1
+[output]
+dt_s = 0.1
+snapshots_s = 0.5
+EOF
+
+echo "# solver failures leave the output directory as it was"
+d="$tmp/keep"
+expect 0 "" "a first run writes results" -- "$BPSIM" run "$good" -o "$d"
+cp -p "$d/history.csv" "$tmp/h.before"; cp -p "$d/summary.json" "$tmp/s.before"
+for m in bdf adams; do
+  if run_expect 3 "CV_TOO_MUCH_WORK at t = " -- "$BPSIM" run "$good" --set solver.method=$m \
+       --set solver.max_steps=4 --set output.snapshots_s=0.2,0.7 -o "$d" &&
+     grep -qF "hint: raise solver.max_steps" "$tmp/err" && grep -qF "no output written" "$tmp/err"; then
+    ok "$m, max_steps = 4: exit 3, flag, time, hint, 'no output written'"
+  else bad "$m max_steps failure: exit $rc: $(head -c 300 "$tmp/err")"; fi
+  if cmp -s "$d/history.csv" "$tmp/h.before" && cmp -s "$d/summary.json" "$tmp/s.before" &&
+     no_temporaries "$d" && [ "$(ls -A "$d" | wc -l)" -eq 3 ]; then
+    ok "$m: the earlier results are untouched, nothing added"
+  else bad "$m: output directory changed: $(ls -A "$d" | tr '\n' ' ')"; fi
+done
+for t in cable axial; do
+  expect 3 "CV_TOO_MUCH_WORK at t = " "model $t, max_steps = 2" -- "$BPSIM" run "$good" \
+    --set model.type=$t --set solver.max_steps=2 -o "$tmp/fail-$t"
+  no_outputs "$tmp/fail-$t" && ok "model $t: no output" || bad "model $t left output"
+done
+# a valid-looking case whose right-hand side is astronomically large (cable wave speed
+# 4e149 m/s: density and area at their lower limits): CVODE's step collapses at t = 0
+if run_expect 3 "CVODE failed with CV_" -- "$BPSIM" run "$good" --set model.type=cable \
+     --set cable.density_kg_m3=1e-150 --set cable.area_m2=1e-150 -o "$tmp/huge" &&
+   grep -qF " at t = 0 s" "$tmp/err" && grep -qF "hint: " "$tmp/err"; then
+  ok "overflowing RHS (cable density 1e-150, area 1e-150): exit 3, flag, time, hint"
+else bad "overflowing RHS: exit $rc: $(head -c 300 "$tmp/err")"; fi
+no_outputs "$tmp/huge" && ok "overflowing RHS: no output" || bad "overflowing RHS left output"
+# the delayed model must honour solver.max_steps like the others
+run_expect 3 "CV_TOO_MUCH_WORK" -- "$BPSIM" run "$good" --set model.type=delayed \
+  --set model.delay_s=0.001 --set solver.max_steps=3 -o "$tmp/fail-delayed"
+xfail F "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
+
+echo "# tolerances"
+expect 2 "solver.rtol = 1e-15: out of range (allowed: [1e-14, 1])" "rtol below the floor" -- \
+  "$BPSIM" run "$good" --set solver.rtol=1e-15 -o "$tmp/tol"
+expect 2 "solver.atol = 0: out of range (allowed: (0, 1]" "atol = 0" -- \
+  "$BPSIM" run "$good" --set solver.atol=0 -o "$tmp/tol"
+expect 0 "" "rtol = 1e-14, atol = 1e-300 runs (CV_TOO_MUCH_ACC unreachable)" -- \
+  "$BPSIM" run "$good" --set solver.rtol=1e-14 --set solver.atol=1e-300 -o "$tmp/tol"
+grep -qi nan "$tmp/tol/history.csv" && bad "rtol 1e-14: NaN in history" || ok "rtol 1e-14: finite history"
+
+echo "# physically invalid cases are refused with key, value and range"
+for kv in "beam.length_m=0|(0, 10000] m" "beam.length_m=-5|(0, 10000] m" \
+          "pendulum.mass_kg=-0.07|(0, 1e+09] kg" "pendulum.length_m=0|(0, 10000] m" \
+          "beam.mass_per_length_kg_m=0|(0, 1e+06] kg/m" "beam.EI_Nm2=0|(0, 1e+12] N m^2" \
+          "pendulum.g_m_s2=0|(0, 1000] m/s^2" "beam.mu_r=0|[0.001, 1e+09]" \
+          "beam.kappa_o=0|[0.01, 100]" "beam.damping_ratio=1|[0, 1)" \
+          "cable.EA_N=0|(0, 1e+12] N" "base.frequency_hz=0|(0, 10000] Hz" \
+          "base.duration_s=0|(0, inf] s" "model.flex_modes=0|[1, 200]" \
+          "solver.max_step_s=-1|[0, inf) s" "output.dt_s=0|(0, 1e+06] s"; do
+  a=${kv%%|*}; r=${kv#*|}; k=${a%%=*}; v=${a#*=}
+  expect 2 "$k = $v: out of range (allowed: $r)" "$k = $v refused" -- \
+    "$BPSIM" run "$good" --set "$a" -o "$tmp/inv"
+done
+no_outputs "$tmp/inv" && ok "refused cases wrote nothing" || bad "a refused case wrote output"
+# the cable model with the pendulum mass given as beam.mu_r but no beam: mp would be 0/NaN
+printf '[pendulum]\nlength_m = 5\n[beam]\nmu_r = 50\n[cable]\nEA_N = 44.5\ndensity_kg_m3 = 1100\n[model]\ntype = cable\n[solver]\nt_end_s = 0.1\n[output]\ndt_s = 0.01\n' > "$tmp/cmu.ini"
+run_expect 2 "mu_r" -- "$BPSIM" run "$tmp/cmu.ini" -o "$tmp/cmu"
+st=$?
+[ "$st" -ne 0 ] && [ -f "$tmp/cmu/history.csv" ] && grep -qi nan "$tmp/cmu/history.csv" &&
+  echo "       (now: exit $rc, NaN in $(head -1 "$tmp/cmu/history.csv" | cut -d, -f4))"
+xfail B "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
+
+echo "# degenerate cases are computed without NaN"
+for kv in "1.875104068711961|coalescence point (cantilever root 1)" \
+          "4.694091132974175|coalescence point (cantilever root 2)" \
+          "3.926602312047919|a mode at w~ = 1 (clamped-pinned root)"; do
+  k=${kv%%|*}; w=${kv#*|}
+  if run_expect 0 "" -- "$BPSIM" modes "$good" --set beam.kappa_o=$k --modes 4 &&
+     ! grep -qi 'nan\|inf' "$tmp/out"; then ok "modes at kappa_o = $k, $w: finite"
+  else bad "modes at kappa_o = $k: exit $rc $(head -c 300 "$tmp/err")"; fi
+  for m in bdf exact; do
+    if run_expect 0 "" -- "$BPSIM" run "$good" --set beam.kappa_o=$k --set solver.method=$m \
+         -o "$tmp/deg" && ! grep -qi 'nan\|inf' "$tmp/deg/history.csv"; then
+      ok "run ($m) at kappa_o = $k: finite"
+    else bad "run ($m) at kappa_o = $k: exit $rc $(head -c 300 "$tmp/err")"; fi
+  done
+done
+"$BPSIM" modes "$good" --set beam.kappa_o=3.926602312047919 --modes 3 > "$tmp/m.txt" 2>&1
+awk 'NR > 2 && $3 == "1.000000" { f = 1 } END { exit !f }' "$tmp/m.txt" &&
+  ok "kappa_o = 3.926602312047919: w~ = 1.000000 is a mode" || bad "no w~ = 1 mode: $(cat "$tmp/m.txt")"
+# the base stops exactly on an output time, written as users write it (0.3 s = 3 x 0.1 s)
+for ts in 0.3 0.6 0.7; do
+  run_expect 0 "" -- "$BPSIM" run "$good" --set base.duration_s=$ts -o "$tmp/stop"
+  st=$?
+  [ "$st" -ne 0 ] && echo "       (now: exit $rc: $(head -c 160 "$tmp/err"))"
+  xfail A "base.duration_s = $ts with output.dt_s = 0.1: runs" $st
+done
+
+echo "# unwritable outputs"
+printf 'x' > "$tmp/afile"
+expect 4 "cannot create directory" "output under a regular file" -- \
+  "$BPSIM" run "$good" -o "$tmp/afile/sub"
+[ "$(cat "$tmp/afile")" = x ] && ok "the regular file is untouched" || bad "regular file changed"
+expect 4 "cannot create directory /proc/bpsim" "output under /proc" -- \
+  "$BPSIM" run "$good" -o /proc/bpsim-failures-test
+# disk full: /dev/full behind the temporary name of history.csv (the name bpsim writes
+# first, .history.csv.tmp.PID; the shell's PID is bpsim's after exec)
+d="$tmp/full"; mkdir -p "$d"
+if run_expect 4 "disk full" -- sh -c 'ln -s /dev/full "$1/.history.csv.tmp.$$" && exec "$2" run "$3" -o "$1"' \
+     sh "$d" "$BPSIM" "$good"; then ok "disk full on history.csv: exit 4, 'disk full?'"
+else bad "disk full: exit $rc: $(head -c 300 "$tmp/err")"; fi
+no_outputs "$d" && ok "disk full: nothing committed, no temporaries" || bad "disk full left: $(ls -A "$d")"
+# disk full on the last file: the files already written are not committed either
+d="$tmp/full2"; mkdir -p "$d"
+if run_expect 4 "cannot write" -- sh -c 'ln -s /dev/full "$1/.summary.json.tmp.$$" && exec "$2" run "$3" -o "$1"' \
+     sh "$d" "$BPSIM" "$good"; then ok "disk full on summary.json: exit 4"
+else bad "disk full on summary.json: exit $rc: $(head -c 300 "$tmp/err")"; fi
+no_outputs "$d" && ok "disk full on summary.json: history.csv and snapshots.csv not committed" ||
+  bad "disk full on summary.json left: $(ls -A "$d")"
+# a real full file system and a read-only one (tmpfs; needs mount privileges)
+mkdir -p "$tmp/tfs"
+if mount -t tmpfs -o size=16k tmpfs "$tmp/tfs" 2>/dev/null; then
+  mounted="$tmp/tfs"
+  expect 4 "disk full" "16 KB tmpfs, 2000-row history" -- \
+    "$BPSIM" run "$good" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$tmp/tfs/o"
+  no_outputs "$tmp/tfs/o" && ok "full tmpfs: nothing left" || bad "full tmpfs left: $(ls -A "$tmp/tfs/o")"
+  if mount -o remount,ro "$tmp/tfs" 2>/dev/null; then
+    expect 4 "Read-only file system" "read-only file system" -- "$BPSIM" run "$good" -o "$tmp/tfs/o"
+  else skip "read-only remount not permitted"; fi
+else
+  skip "tmpfs mount not permitted here (full and read-only file systems untested)"
+fi
+# a read-only directory, for a user root is not: setpriv to nobody
+if [ "$(id -u)" -ne 0 ]; then
+  mkdir -p "$tmp/ro"; chmod 555 "$tmp/ro"
+  expect 4 "Permission denied" "read-only directory" -- "$BPSIM" run "$good" -o "$tmp/ro/x"
+elif command -v setpriv >/dev/null 2>&1 && setpriv --reuid=65534 --regid=65534 --clear-groups true 2>/dev/null; then
+  pub=$(mktemp -d /tmp/bpsim-ro.XXXXXX); chmod 755 "$pub"; cp "$good" "$pub/good.ini"
+  chmod 644 "$pub/good.ini"; mkdir "$pub/ro"; chmod 555 "$pub/ro"
+  if setpriv --reuid=65534 --regid=65534 --clear-groups test -x "$BPSIM"; then
+    expect 4 "Permission denied" "read-only directory (as nobody)" -- setpriv --reuid=65534 \
+      --regid=65534 --clear-groups "$BPSIM" run "$pub/good.ini" -o "$pub/ro/x"
+    expect 4 "Permission denied" "read-only existing output directory (as nobody)" -- \
+      setpriv --reuid=65534 --regid=65534 --clear-groups "$BPSIM" run "$pub/good.ini" -o "$pub/ro"
+    no_outputs "$pub/ro" && ok "read-only directory: nothing written" || bad "ro dir: $(ls -A "$pub/ro")"
+  else skip "$BPSIM is not executable by nobody"; fi
+  rm -rf "$pub"
+else
+  skip "read-only directory: running as root without setpriv"
+fi
+
+echo "# signals"
+# a non-interactive shell starts background commands with SIGINT ignored: restore the
+# default disposition for bpsim (GNU env), as a terminal or a job scheduler would have it
+if env --default-signal=INT true 2>/dev/null; then dflt="env --default-signal=INT,TERM"
+else dflt="env"; echo "  (env --default-signal not available: SIGINT checks may not apply)"; fi
+long="$tmp/long.ini"
+sed 's/^t_end_s = 1$/t_end_s = 100000/; s/^dt_s = 0.1$/dt_s = 10/; /^snapshots_s/d' "$good" > "$long"
+for sig in INT TERM; do
+  d="$tmp/sig-$sig"
+  $dflt "$BPSIM" run "$long" --set model.flex_modes=60 -o "$d" >/dev/null 2>&1 &
+  pid=$!
+  sleep 1
+  kill -s $sig $pid 2>/dev/null
+  ( sleep 20; kill -9 $pid 2>/dev/null ) & dog=$!
+  wait $pid; st=$?
+  kill $dog 2>/dev/null; wait $dog 2>/dev/null
+  want=130; [ $sig = TERM ] && want=143
+  if [ $st -eq $want ]; then ok "SIG$sig during the integration ends the run (status $st)"
+  else bad "SIG$sig: status $st (the run finished before the signal?)"; fi
+  no_outputs "$d" && ok "SIG$sig during the integration: no files" || bad "SIG$sig left: $(ls -A "$d")"
+done
+# during the writing: a FIFO under the temporary name holds bpsim inside its first write
+# (a reader takes 10 bytes, then keeps the FIFO open); SIGINT it there
+d="$tmp/sig-write"; mkdir -p "$d"
+sh -c 'mkfifo "$1/.history.csv.tmp.$$" && exec $4 "$2" run "$3" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$1"' \
+  sh "$d" "$BPSIM" "$good" "$dflt" >/dev/null 2>&1 &
+pid=$!
+i=0; while [ ! -p "$d/.history.csv.tmp.$pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
+( { head -c 10 >/dev/null; : > "$tmp/reading"; sleep 20; } < "$d/.history.csv.tmp.$pid" ) &
+reader=$!
+i=0; while [ ! -e "$tmp/reading" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
+if [ -e "$tmp/reading" ]; then
+  sleep 0.2
+  kill -s INT $pid 2>/dev/null; wait $pid; st=$?
+  kill $reader 2>/dev/null; wait $reader 2>/dev/null
+  [ $st -eq 130 ] && ok "SIGINT while writing history.csv ends the run (status $st)" ||
+    bad "SIGINT while writing: status $st"
+  [ ! -e "$d/history.csv" ] && [ ! -e "$d/summary.json" ] &&
+    ok "SIGINT while writing: nothing committed" || bad "SIGINT while writing committed: $(ls -A "$d")"
+  no_temporaries "$d"; st=$?
+  [ $st -ne 0 ] && echo "       (left behind: $(ls -A "$d" | tr '\n' ' '))"
+  xfail I "SIGINT while writing: the temporary files are removed" $st
+else
+  kill $pid $reader 2>/dev/null; wait $pid 2>/dev/null; wait $reader 2>/dev/null
+  bad "SIGINT while writing: bpsim never reached the write (FIFO set-up failed)"
+fi
+
+echo "# case-file lines"
+# libinih (Debian: INI_MAX_LINE = 200) splits long lines; bpsim refuses them, but says 4000
+{ printf '; %0240d\n' 0; cat "$good"; } > "$tmp/longcomment.ini"
+run_expect 0 "" -- "$BPSIM" run "$tmp/longcomment.ini" -o "$tmp/lc"; st=$?
+[ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
+xfail C "a 242-character comment line is accepted" $st
+snap=$(awk 'BEGIN { for (i = 1; i <= 40; i++) printf "%s%.3f", (i > 1 ? ", " : ""), i * 0.02 }')
+{ cat "$good" | sed '/^snapshots_s/d'; echo "snapshots_s = $snap"; } > "$tmp/longlist.ini"
+run_expect 0 "" -- "$BPSIM" run "$tmp/longlist.ini" -o "$tmp/ll"
+st=$?
+if [ "$st" -ne 0 ] && ! grep -q "longer than 4000" "$tmp/err"; then st=0; fi  # a truthful refusal is fine
+[ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
+xfail C "a 40-value snapshots_s line (${#snap} characters): accepted, or refused with the real limit" $st
+sed 's/^length_m = 5$/  length_m = 5/' "$good" > "$tmp/ws.ini"
+run_expect 0 "" -- "$BPSIM" run "$tmp/ws.ini" -o "$tmp/ind"; st=$?
+if [ "$st" -ne 0 ] && grep -qi "indented\|leading white" "$tmp/err"; then st=0; fi
+[ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
+xfail C2 "an indented key line is read as a key (or refused as indented)" $st
+
+echo "failures: $n checks, $fail failed, $xf known bugs (XFAIL), $xp XPASS"
+[ "$fail" -eq 0 ]
