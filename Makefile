@@ -47,7 +47,7 @@ TEST_BIN  = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SH   = $(wildcard tests/test_*.sh)
 HDRS      = $(wildcard include/bpsim/*.h) $(wildcard tests/support/*.h)
 
-.PHONY: all deps run check test sanitize valgrind bench clean plots
+.PHONY: all deps run check test sanitize valgrind bench fuzz fuzz-replay clean plots
 all: $(BIN) $(TEST_BIN)
 
 deps:
@@ -113,6 +113,14 @@ sanitize: deps
 bench: deps
 	BUILD=$(BUILD) CC=$(CC) sh scripts/bench.sh
 
+# libFuzzer targets (clang) for the case parser, --set and a whole run: SECONDS per target;
+# 0 only replays the seed corpora and regressions under ASan + UBSan (tests/fuzz/run.sh).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	sh tests/fuzz/run.sh $(FUZZ_SECONDS)
+fuzz-replay: deps
+	sh tests/fuzz/run.sh 0
+
 # Every shipped case under valgrind (modes-* cases through `modes`, the others through `run`).
 valgrind: deps
 	$(MAKE) --no-print-directory $(BIN)
@@ -125,5 +133,5 @@ valgrind: deps
 	done; echo "bpsim: valgrind clean"
 
 clean:
-	rm -rf build build-san out
+	rm -rf build build-san build-fuzz build-mpi out
 .SECONDARY:

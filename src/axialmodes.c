@@ -156,7 +156,9 @@ static int ww_count(const axctx *c, double w)
         phases(c, w, &ph);
     }
     double kb = w / c->cb, kc = w / c->cc;
-    int J0 = (int)ph.nb + (int)ph.nc;
+    /* member pole counts: only counts up to a few thousand modes matter; clamp in double
+     * so that extreme (in-range) properties cannot overflow the conversion */
+    int J0 = (int)fmin(ph.nb, 1e8) + (int)fmin(ph.nc, 1e8);
     int s_bc = sgn(ph.sinb) * sgn(ph.sinc);
     int s_det = sgn(freq_fn(c, w, &ph)) * s_bc;                 /* det K = D (EcAc kc)^2/(sb sc) */
     int s_k11 = sgn(c->EbAb * kb * ph.cosb * ph.sinc + c->EcAc * kc * ph.cosc * ph.sinb) * s_bc;

@@ -297,6 +297,11 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
         int *count = (int *)((char *)c + k->count_offset);
         int n = 0;
         char buf[4096];
+        if (strlen(value) >= sizeof buf) {
+            set_err(err, file, line, full, "(too long)",
+                    "list value longer than %d characters", (int)sizeof buf - 1);
+            return 2;
+        }
         snprintf(buf, sizeof buf, "%s", value);
         char *save = NULL;
         for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
@@ -357,12 +362,20 @@ static char *counting_reader(char *str, int num, void *stream)
     char *r = fgets(str, num, p->fp);
     if (r) {
         p->line++;
+        /* an indented key would read as a continuation of the previous line in inih:
+         * indentation carries no meaning in a case file, so drop it */
+        size_t lead = strspn(r, " \t");
+        if (lead)
+            memmove(r, r + lead, strlen(r + lead) + 1);
         size_t len = strlen(r);
-        if (len == (size_t)num - 1 && r[len - 1] != '\n' && !feof(p->fp)) {
+        if (len == (size_t)num - 1 - lead && r[len - 1] != '\n' && !feof(p->fp)) {
             /* inih would split the line silently; refuse it instead */
             if (!p->failed) {
-                set_err(p->err, p->file, p->line, "", "", "line longer than %s characters",
-                        "4000");
+                char lim[32];
+                snprintf(lim, sizeof lim, "%d", num - 2);
+                set_err(p->err, p->file, p->line, "", "",
+                        "line longer than %s characters (the limit of Debian's libinih): "
+                        "split long lists with --set or shorten the line", lim);
                 p->failed = 1;
             }
             int ch;
@@ -539,6 +552,12 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         c->EI_Nm2 = c->mass_per_length_kg_m * w * w * pow(c->length_m / c->kappa_o, 4.0);
     }
     if (isfinite(c->mu_r)) {
+        if (!isfinite(c->mass_per_length_kg_m) || !isfinite(c->length_m)) {
+            set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
+                    "sets pendulum.mass_kg = mb lb/mu_r, so it needs beam.length_m and "
+                    "beam.mass_per_length_kg_m%s", "");
+            return 2;
+        }
         if (isfinite(c->mass_kg) && line_of(p, "pendulum", "mass_kg") && line_of(p, "beam", "mu_r")) {
             set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
                     "give either pendulum.mass_kg or beam.mu_r, not both%s", "");
@@ -547,6 +566,12 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         c->mass_kg = c->mass_per_length_kg_m * c->length_m / c->mu_r;
     }
     if (!isfinite(c->mass_kg)) c->mass_kg = 0.0;   /* lone beam without a mass given */
+    if (c->enabled && !(c->mass_kg > 0 && isfinite(c->mass_kg))) {
+        snprintf(v, sizeof v, "%g", c->mass_kg);
+        set_err(err, file, 0, "pendulum.mass_kg", v,
+                "the (derived) pendulum mass must be finite and > 0%s", "");
+        return 2;
+    }
     if (first_req == 0 && (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2))) {
         snprintf(v, sizeof v, "%g", c->EI_Nm2);
         set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");

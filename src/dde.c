@@ -269,6 +269,7 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
     }
 
     int ib = 0;
+    long steps_since_out = 0;
     double t = t0, stop = nb > 0 ? bt[0] : t_end;
     bp_solver_set_stop(s, stop);
     while (t < t_end) {
@@ -282,6 +283,17 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
             goto done;
         }
         stats.steps++;
+        /* one-step mode never meets CVODE's per-call step limit: apply max_steps here, per
+         * output interval, with the same message as the CV_NORMAL path */
+        if (++steps_since_out > o->max_steps) {
+            if (err)
+                snprintf(err, errlen, "CVODE failed with CV_TOO_MUCH_WORK at t = %.9g s "
+                         "(more than solver.max_steps = %ld steps since the last output); "
+                         "hint: raise solver.max_steps, add modal damping "
+                         "(beam.damping_ratio), or use fewer modes", tn, o->max_steps);
+            rc = -1;
+            goto done;
+        }
         stats.max_step_s = fmax(stats.max_step_s, tn - t);
         int landed = (tn == stop);
         int src = (landed && ib < nb) ? bsrc[ib] : -1;
@@ -324,6 +336,7 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
                 rc = fail(err, errlen, "bp_dde: output callback failed", t_out[io]);
                 goto done;
             }
+            steps_since_out = 0;
         }
         t = tn;
         if (!landed)

@@ -37,7 +37,9 @@ int bp_exact_init(bp_exact_osc *o, const bp_base *base, double omega_rad_s, doub
     o->base = *base;
     double complex s = -base->decay_1_s + I * base->omega_b_rad_s;
     double complex den = s * s + 2.0 * zeta * omega_rad_s * s + omega_rad_s * omega_rad_s;
-    if (cabs(den) <= 1e-300)
+    /* near resonance the particular and homogeneous parts cancel catastrophically: refuse
+     * (the caller falls back to CVODE) well before the closed form loses its digits */
+    if (!(cabs(den) > 1e-7 * (omega_rad_s * omega_rad_s + cabs(s) * cabs(s))))
         return -1;
     double complex P = base->amplitude_m * (c0 + c1 * s) / den;
     o->pr = creal(P);

@@ -263,6 +263,13 @@ int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out)
         m->Njj_kg[j] = mb * i2 + mp * m->Y_m[j] * m->Y_m[j];
         m->Nbj_kg[j] = mb * i1 + mp * m->Y_m[j];
         m->Nbj_paper_kg[j] = mb * i1;
+        /* extreme (in-range) inputs can underflow omega^2: refuse rather than print NaN */
+        if (!isfinite(m->omega_rad_s[j]) || !(m->omega_rad_s[j] > 0) ||
+            !isfinite(m->Njj_kg[j]) || !(m->Njj_kg[j] > 0) || !isfinite(m->Nbj_kg[j]) ||
+            !isfinite(m->Y_m[j]) || !isfinite(m->scale[j])) {
+            bp_flexmodes_free(m);
+            return -1;
+        }
     }
     *out = m;
     return 0;

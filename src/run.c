@@ -106,6 +106,19 @@ static int take_snapshot(const bp_case *c, bp_model *m, double t, const double *
     return 0;
 }
 
+/* Never write a non-finite number as a result: name the column and the time instead. */
+static int nonfinite_row(const bp_model *m, const double *row, double t, char *err,
+                         size_t errlen)
+{
+    for (int k = 0; k < m->ncols; ++k)
+        if (!isfinite(row[k])) {
+            snprintf(err, errlen, "%s is not finite at t = %g s (the case is numerically "
+                     "degenerate: check extreme parameter values)", m->cols[k], t);
+            return 1;
+        }
+    return 0;
+}
+
 /* The DDE path (delay models): the driver of dde.h steps one accepted step at a time,
  * fills the model's history, lands on the breaking points and hands back the state at
  * every event time. */
@@ -128,6 +141,9 @@ static int dde_output(double t, const double *y, void *user)
             return x->failed = -2;
     if (e->is_output) {
         x->m->output(x->m, t, y, x->row);
+        for (int k = 0; k < x->m->ncols; ++k)
+            if (!isfinite(x->row[k]))
+                return x->failed = -2;
         if (bp_table_add_row(&x->r->history, x->row))
             return x->failed = -1;
     }
@@ -224,6 +240,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
                     m->at_break(m, nb, m->breaks_s[nb], y);
             if (ev[i].is_output) {
                 m->output(m, ev[i].t, y, row);
+                if (nonfinite_row(m, row, ev[i].t, err, errlen)) { rc = 3; goto done; }
                 if (bp_table_add_row(&r->history, row)) { rc = -1; goto done; }
             }
             if (ev[i].snapshot && m->shape &&
@@ -247,7 +264,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         goto done;
     }
     int next_break = 0;
-    double t = 0.0;
+    double t = 0.0, tiny = 1e-12 * c->t_end_s;
     double stop = next_break < m->n_breaks ? m->breaks_s[next_break] : c->t_end_s;
     bp_solver_set_stop(s, stop);
     for (long i = 0; i < n_ev && !rc; ++i) {
@@ -255,7 +272,9 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         /* cross every breakpoint at or before the target */
         while (next_break < m->n_breaks && m->breaks_s[next_break] <= target) {
             double tb = m->breaks_s[next_break];
-            if (tb > t && bp_solver_advance(s, tb, 0, &t, y, err, errlen)) {
+            /* a segment within round-off of zero is not integrated (CVODE would refuse
+             * it with CV_TOO_CLOSE): the state there is the state reached */
+            if (tb - t > tiny && bp_solver_advance(s, tb, 0, &t, y, err, errlen)) {
                 rc = 3;
                 break;
             }
@@ -272,12 +291,13 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         }
         if (rc)
             break;
-        if (target > t) {
+        if (target - t > tiny) {
             if (bp_solver_advance(s, target, 0, &t, y, err, errlen)) {
                 rc = 3;
                 break;
             }
         }
+        t = fmax(t, target);
         for (int k = 0; k < n; ++k)
             if (!isfinite(y[k])) {
                 snprintf(err, errlen, "the solution became non-finite at t = %g s (state %d); "
@@ -289,6 +309,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
             break;
         if (ev[i].is_output) {
             m->output(m, target, y, row);
+            if (nonfinite_row(m, row, target, err, errlen)) { rc = 3; break; }
             if (bp_table_add_row(&r->history, row)) { rc = -1; break; }
         }
         if (ev[i].snapshot && m->shape && take_snapshot(c, m, target, y, ev[i].snapshot, r)) {

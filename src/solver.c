@@ -71,10 +71,19 @@ static void quiet_errors(int code, const char *module, const char *function, cha
     (void)code; (void)module; (void)function; (void)msg; (void)user;
 }
 
+/* A non-finite derivative is an unrecoverable RHS failure: otherwise CVODE creeps towards
+ * the singular time with ever smaller steps until max_steps runs out. */
 static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user)
 {
     bp_solver *s = user;
-    return s->ode.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s->ode.user);
+    double *yd = N_VGetArrayPointer(ydot);
+    int rc = s->ode.rhs(t, N_VGetArrayPointer(y), yd, s->ode.user);
+    if (rc)
+        return rc;
+    for (int i = 0; i < s->ode.n; ++i)
+        if (!isfinite(yd[i]))
+            return -1;
+    return 0;
 }
 
 static int jac_adapter(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,

@@ -39,6 +39,9 @@ xfail() {
   else xf=$((xf+1)); echo "  XFAIL $2 (bug $1, reported, not fixed yet)"; fi
 }
 
+# fixed BUG DESCRIPTION STATUS: a reported bug that has been fixed, now a plain check
+fixed() { if [ "$3" -eq 0 ]; then ok "$2 (bug $1, fixed)"; else bad "$2 (bug $1 is back)"; fi; }
+
 # run_expect CODE "PATTERN" -- command... : sets $rc, $tmp/out, $tmp/err; returns 0 when
 # the exit status is CODE and stderr contains PATTERN (a fixed string)
 run_expect() {
@@ -114,7 +117,7 @@ no_outputs "$tmp/huge" && ok "overflowing RHS: no output" || bad "overflowing RH
 # the delayed model must honour solver.max_steps like the others
 run_expect 3 "CV_TOO_MUCH_WORK" -- "$BPSIM" run "$good" --set model.type=delayed \
   --set model.delay_s=0.001 --set solver.max_steps=3 -o "$tmp/fail-delayed"
-xfail F "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
+fixed F "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
 
 echo "# tolerances"
 expect 2 "solver.rtol = 1e-15: out of range (allowed: [1e-14, 1])" "rtol below the floor" -- \
@@ -145,7 +148,7 @@ run_expect 2 "mu_r" -- "$BPSIM" run "$tmp/cmu.ini" -o "$tmp/cmu"
 st=$?
 [ "$st" -ne 0 ] && [ -f "$tmp/cmu/history.csv" ] && grep -qi nan "$tmp/cmu/history.csv" &&
   echo "       (now: exit $rc, NaN in $(head -1 "$tmp/cmu/history.csv" | cut -d, -f4))"
-xfail B "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
+fixed B "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
 
 echo "# degenerate cases are computed without NaN"
 for kv in "1.875104068711961|coalescence point (cantilever root 1)" \
@@ -170,7 +173,7 @@ for ts in 0.3 0.6 0.7; do
   run_expect 0 "" -- "$BPSIM" run "$good" --set base.duration_s=$ts -o "$tmp/stop"
   st=$?
   [ "$st" -ne 0 ] && echo "       (now: exit $rc: $(head -c 160 "$tmp/err"))"
-  xfail A "base.duration_s = $ts with output.dt_s = 0.1: runs" $st
+  fixed A "base.duration_s = $ts with output.dt_s = 0.1: runs" $st
 done
 
 echo "# unwritable outputs"
@@ -285,12 +288,12 @@ run_expect 0 "" -- "$BPSIM" run "$tmp/longlist.ini" -o "$tmp/ll"
 st=$?
 if [ "$st" -ne 0 ] && ! grep -q "longer than 4000" "$tmp/err"; then st=0; fi  # a truthful refusal is fine
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-xfail C "a 40-value snapshots_s line (${#snap} characters): accepted, or refused with the real limit" $st
+fixed C "a 40-value snapshots_s line (${#snap} characters): accepted, or refused with the real limit" $st
 sed 's/^length_m = 5$/  length_m = 5/' "$good" > "$tmp/ws.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/ws.ini" -o "$tmp/ind"; st=$?
 if [ "$st" -ne 0 ] && grep -qi "indented\|leading white" "$tmp/err"; then st=0; fi
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-xfail C2 "an indented key line is read as a key (or refused as indented)" $st
+fixed C2 "an indented key line is read as a key (or refused as indented)" $st
 
 echo "failures: $n checks, $fail failed, $xf known bugs (XFAIL), $xp XPASS"
 [ "$fail" -eq 0 ]
