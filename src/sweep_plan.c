@@ -42,11 +42,17 @@ static int parse_count(const char *s, int *n)
     return 0;
 }
 
+/* Append a value; the array doubles whenever n reaches a power of two (so its capacity
+ * is implicit and appending n values costs O(n), not O(n^2)). */
 static int add_value(bp_sweep_axis *ax, const char *text)
 {
-    char **v = realloc(ax->values, (size_t)(ax->n + 1) * sizeof *v);
-    if (!v) return -1;
-    ax->values = v;
+    int n = ax->n;
+    if (n == 0 || (n & (n - 1)) == 0) {
+        char **v = realloc(ax->values, (size_t)(n ? 2 * n : 1) * sizeof *v);
+        if (!v) return -1;
+        ax->values = v;
+    }
+    char **v = ax->values;
     if (!(v[ax->n] = strdup(text))) return -1;
     ax->n++;
     return 0;

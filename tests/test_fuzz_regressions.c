@@ -14,6 +14,7 @@
 #include "fuzz/fuzz_case_file.c"
 #include "fuzz/fuzz_run.c"
 #include "fuzz/fuzz_set.c"
+#include "fuzz/fuzz_vary.c"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -27,6 +28,7 @@ static const struct {
     {"case_file", bp_fuzz_case_file_one},
     {"set", bp_fuzz_set_one},
     {"run", bp_fuzz_run_one},
+    {"vary", bp_fuzz_vary_one},
 };
 
 static int n_ok, n_fail, n_xfail, n_xpass;

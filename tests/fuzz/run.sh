@@ -14,10 +14,9 @@
 #   set        lines -> --set overrides of a valid case, two ways that must agree
 #   run        bytes -> model/method/linear solver + up to 12 overrides, tiny time span,
 #              bp_model_create + bp_run + bp_run_write; every history value finite
-#   vary       PLACEHOLDER: the `--vary` grammar belongs to the sweep module, which does
-#              not exist yet.  When it lands, add tests/fuzz/fuzz_vary.c (bytes -> --vary
-#              specs -> the sweep's parser + the expanded point list, every point valid
-#              or refused cleanly) and a corpus directory; this script picks it up.
+#   vary       "KEY=SPEC" -> bp_sweep_parse_spec (the `--vary` grammar of bpsim sweep):
+#              parsed with n >= 1 non-empty values (a range gives exactly n) or refused
+#              with a message
 #
 # Each target is compiled with clang -fsanitize=fuzzer,address,undefined against the
 # project sources (src/*.c except main.c, compiled here with the Makefile's -I flags and
@@ -160,6 +159,5 @@ for t in $targets; do
   fi
 done
 echo "fuzz: summary$summary"
-echo "fuzz: vary: not built (placeholder: the --vary grammar of the sweep module is not there yet)"
 [ "$fail" -eq 0 ] && echo "fuzz: all targets clean" || echo "fuzz: FAILED (reproduce: $B/fuzz_<target> ARTIFACT)"
 exit "$fail"
