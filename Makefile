@@ -47,8 +47,14 @@ TEST_BIN  = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SH   = $(wildcard tests/test_*.sh)
 HDRS      = $(wildcard include/bpsim/*.h) $(wildcard tests/support/*.h)
 
-.PHONY: all deps run check test sanitize valgrind bench fuzz fuzz-replay clean plots
+.PHONY: all deps deps-qa run check test sanitize valgrind bench fuzz fuzz-replay clean plots
 all: $(BIN) $(TEST_BIN)
+
+# Quality-gate tools (make valgrind, make fuzz), installed by those targets when missing.
+DEB_PKGS_QA = valgrind clang libclang-rt-14-dev
+
+deps-qa:
+	@$(MAKE) --no-print-directory deps DEB_PKGS="$(DEB_PKGS) $(DEB_PKGS_QA)"
 
 deps:
 	@missing=""; for p in $(DEB_PKGS); do \
@@ -116,13 +122,13 @@ bench: deps
 # libFuzzer targets (clang) for the case parser, --set and a whole run: SECONDS per target;
 # 0 only replays the seed corpora and regressions under ASan + UBSan (tests/fuzz/run.sh).
 FUZZ_SECONDS ?= 60
-fuzz: deps
+fuzz: deps-qa
 	sh tests/fuzz/run.sh $(FUZZ_SECONDS)
-fuzz-replay: deps
+fuzz-replay: deps-qa
 	sh tests/fuzz/run.sh 0
 
 # Every shipped case under valgrind (modes-* cases through `modes`, the others through `run`).
-valgrind: deps
+valgrind: deps-qa
 	$(MAKE) --no-print-directory $(BIN)
 	@command -v valgrind >/dev/null || { echo "valgrind not found"; exit 1; }
 	@set -e; for c in cases/*.ini; do \
