@@ -97,4 +97,4 @@ if [ "$runs" = 1 ]; then
   gnuplot "$tmp/stiff.gp"
   made="$made $dir/stiffness_sweep.png"
 fi
-echo "plot-sweep: wrote$made"
+echo "plot-sweep: wrote $made"
