@@ -342,4 +342,20 @@ BP_FUZZ_FN const char *bp_fuzz_base_path(void)
     return path;
 }
 
+/* The base case, loaded once per process from bp_fuzz_base_path(). */
+BP_FUZZ_FN const bp_case *bp_fuzz_base_case(void)
+{
+    static bp_case base;
+    static int have_base = 0;
+    if (!have_base) {
+        bp_case_error err;
+        if (bp_case_load(bp_fuzz_base_path(), 0, NULL, 0, &base, &err)) {
+            bp_case_error_print(&err, stderr);
+            bp_fuzz_fail("the base case does not load");
+        }
+        have_base = 1;
+    }
+    return &base;
+}
+
 #endif /* BP_FUZZ_COMMON_C */

@@ -335,16 +335,8 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
 {
     if (size > 4096)
         return 0;
-    static bp_case base;
-    static int have_base = 0;
+    const bp_case base = *bp_fuzz_base_case();
     bp_case_error err;
-    if (!have_base) {
-        if (bp_case_load(bp_fuzz_base_path(), 0, NULL, 0, &base, &err)) {
-            bp_case_error_print(&err, stderr);
-            bp_fuzz_fail("the base case does not load");
-        }
-        have_base = 1;
-    }
     bp_case c = base;
     char v[4096];
 

@@ -47,16 +47,8 @@ static int bp_fuzz_set_one(const uint8_t *data, size_t size)
 {
     if (size > 16384)
         return 0;
-    static bp_case base;
-    static int have_base = 0;
+    const bp_case base = *bp_fuzz_base_case();
     bp_case_error err;
-    if (!have_base) {
-        if (bp_case_load(bp_fuzz_base_path(), 0, NULL, 0, &base, &err)) {
-            bp_case_error_print(&err, stderr);
-            bp_fuzz_fail("the base case does not load");
-        }
-        have_base = 1;
-    }
     /* split into NUL-terminated assignments */
     char *buf = malloc(size + 1);
     if (!buf)
