@@ -33,6 +33,10 @@ struct bp_solver {
     double *slot_vals;
     int use_klu, adams;
     bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
+    /* non-finite derivatives seen since the solver last got past one (rhs_adapter) */
+    long nonfinite_count;
+    double nonfinite_t0_s;         /* earliest time of those evaluations                */
+    int poisoned;                  /* the breaker tripped: every evaluation now fails    */
 };
 
 /* CVodeGetReturnFlagName returns a malloc'ed string: copy it and free it. */
@@ -71,18 +75,37 @@ static void quiet_errors(int code, const char *module, const char *function, cha
     (void)code; (void)module; (void)function; (void)msg; (void)user;
 }
 
-/* A non-finite derivative is an unrecoverable RHS failure: otherwise CVODE creeps towards
- * the singular time with ever smaller steps until max_steps runs out. */
+/* A non-finite derivative is reported to CVODE as an unrecoverable RHS failure.  BDF with
+ * Newton stops at once; CVODE's fixed-point path (Adams) treats a failed evaluation inside
+ * the nonlinear iteration as a convergence failure instead, shrinks the step and creeps
+ * towards the singular time with ever smaller steps until max_steps runs out (bug J).
+ * The breaker: after BP_NONFINITE_TRIP non-finite evaluations without one finite
+ * evaluation at or beyond the earliest of them (i.e. the solver never got past it), every
+ * later evaluation fails too, so the next step fails its MXNCF retries and CVODE returns
+ * within a few attempts; bp_solver_advance then names the time of the first non-finite
+ * value.  A trial step that overshoots into a bad region and recovers (it gets past the
+ * point with finite values) resets the count. */
+#define BP_NONFINITE_TRIP 20
+
 static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user)
 {
     bp_solver *s = user;
+    if (s->poisoned)
+        return -1;
     double *yd = N_VGetArrayPointer(ydot);
     int rc = s->ode.rhs(t, N_VGetArrayPointer(y), yd, s->ode.user);
     if (rc)
         return rc;
     for (int i = 0; i < s->ode.n; ++i)
-        if (!isfinite(yd[i]))
+        if (!isfinite(yd[i])) {
+            if (s->nonfinite_count++ == 0 || t < s->nonfinite_t0_s)
+                s->nonfinite_t0_s = t;
+            if (s->nonfinite_count >= BP_NONFINITE_TRIP)
+                s->poisoned = 1;
             return -1;
+        }
+    if (s->nonfinite_count && t >= s->nonfinite_t0_s)
+        s->nonfinite_count = 0;
     return 0;
 }
 
@@ -278,8 +301,14 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
         if (err) {
             char name[64];
             flag_name(flag, name, sizeof name);
-            snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
-                     "hint: %s", name, tcur, tout, failure_hint(flag));
+            if (s->nonfinite_count)
+                snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s): "
+                         "the model's right-hand side gave a non-finite value at t = %.9g s; "
+                         "hint: %s", name, tcur, tout, s->nonfinite_t0_s,
+                         failure_hint(CV_RHSFUNC_FAIL));
+            else
+                snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
+                         "hint: %s", name, tcur, tout, failure_hint(flag));
         }
         return flag;
     }

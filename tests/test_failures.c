@@ -14,10 +14,8 @@
  *     a clamped-pinned root), the base driven exactly at omega_o, the base driven exactly
  *     at a flexural resonance and within two ulps of it: each is computed correctly
  *     (BDF at rtol 1e-10 against the closed form) or refused with a clear message.
- *
- * Checks marked XFAIL reproduce bugs reported but not fixed yet (see the report of issue
- * 6): they print XFAIL and do not fail the test unless BP_STRICT=1; when one passes it
- * prints XPASS (then drop its xfail mark). */
+ *   - a NaN from the right-hand side stops BDF and Adams at once (< 2000 steps), naming
+ *     the time of the first non-finite value (the breaker of solver.c, bug J). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -42,24 +40,6 @@ static const char base_ini[] =
     "[output]\ndt_s = 0.1\n";
 
 static char base_path[512];
-static int n_xfail, n_xpass;
-
-static void xfail_check(const char *bug, const char *what, int ok)
-{
-    const char *strict = getenv("BP_STRICT");
-    if (strict && *strict && *strict != '0') {
-        CHECK(what, ok);
-        return;
-    }
-    if (ok) {
-        ++n_xpass;
-        printf("  XPASS %s (bug %s looks fixed: make this a plain CHECK)\n", what, bug);
-    } else {
-        ++n_xfail;
-        printf("  XFAIL %s (bug %s, reported, not fixed yet)\n", what, bug);
-    }
-}
-
 static void write_base(void)
 {
     const char *dir = getenv("TMPDIR");
@@ -158,7 +138,13 @@ static void test_rhs_nan(const char *method, int mode, const char *want_flag,
     if (mode == 0) {
         snprintf(what, sizeof what, "%s, RHS NaN: fails at once (< 2000 steps) with the hint "
                  "'%s'", method, want_hint);
-        xfail_check("J", what, rc == 3 && r.stats.steps < 2000 && strstr(err, want_hint));
+        CHECK(what, rc == 3 && r.stats.steps < 2000 && strstr(err, want_hint));
+        double t_nan = 0.0;
+        const char *p = strstr(err, "non-finite value at t = ");
+        snprintf(what, sizeof what, "%s, RHS NaN: the message names when the first non-finite "
+                 "value appeared (>= 0.35 s)", method);
+        CHECK(what, p && sscanf(p, "non-finite value at t = %lf", &t_nan) == 1 &&
+                        t_nan >= 0.35 && t_nan < 0.4);
     } else {
         snprintf(what, sizeof what, "%s, RHS %s: hint '%s'", method, kind, want_hint);
         CHECK(what, strstr(err, want_hint) != NULL);
@@ -215,7 +201,7 @@ static void test_too_much_acc(void)
 
 /* ---- max_steps too small, every model ------------------------------------------------ */
 
-static void test_max_steps(const char *type, int xfail)
+static void test_max_steps(const char *type)
 {
     char t_set[64];
     snprintf(t_set, sizeof t_set, "model.type=%s", type);
@@ -243,10 +229,7 @@ static void test_max_steps(const char *type, int xfail)
              strstr(err, "hint: raise solver.max_steps");
     snprintf(what, sizeof what, "%s model, max_steps = 3: exit 3, CV_TOO_MUCH_WORK, time, hint",
              type);
-    if (xfail)
-        xfail_check("F", what, ok);
-    else
-        CHECK(what, ok);
+    CHECK(what, ok);
     bp_run_result_free(&r);
     bp_model_free(m);
 }
@@ -410,8 +393,8 @@ static void test_degenerate_runs(void)
     rc = bdf_vs_exact(3, s2, &peak, &diff, err, sizeof err);
     printf("  two ulps from resonance: rc %d, max |wL| %.6g m, closed form off by %.3g m\n", rc,
            rc ? NAN : peak, rc ? NAN : diff);
-    xfail_check("D", "two ulps from resonance: closed form = BDF (1e-6) or refused",
-                rc == 1 || (rc == 0 && diff <= 1e-6 * peak));
+    CHECK("two ulps from resonance: closed form = BDF (1e-6) or refused",
+          rc == 1 || (rc == 0 && diff <= 1e-6 * peak));
 }
 
 int main(void)
@@ -429,17 +412,15 @@ int main(void)
     test_too_much_acc();
 
     printf("# max_steps too small\n");
-    test_max_steps("linear", 0);
-    test_max_steps("cable", 0);
-    test_max_steps("axial", 0);
-    test_max_steps("delayed", 1);
+    test_max_steps("linear");
+    test_max_steps("cable");
+    test_max_steps("axial");
+    test_max_steps("delayed");
 
     printf("# degenerate physics\n");
     test_degenerate_modes();
     test_degenerate_runs();
 
     unlink(base_path);
-    if (n_xfail || n_xpass)
-        printf("failures: %d known bugs (XFAIL), %d XPASS\n", n_xfail, n_xpass);
     return bp_check_end();
 }

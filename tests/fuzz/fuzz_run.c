@@ -13,7 +13,8 @@
  *
  * To keep one input fast the run is bounded: solver.t_end_s <= 0.05 s, at most 25 output
  * intervals, solver.max_steps <= 3000 (300 for large models), output.shape_points <= 32,
- * modes capped for the dense solver, a step-size floor for the delayed model.
+ * modes capped for the dense solver, a step-size floor for the delayed model, and a work
+ * budget over the whole run from the size and sparsity of the model's Jacobian.
  *
  * Then, as `bpsim run` does: bp_case_validate, bp_model_create, bp_run, bp_run_write.
  * Required: every refusal is clean (rc 2 with a message; rc 3 names the CVODE flag, the
@@ -22,9 +23,13 @@
  * output time, writes its files, and - for solver.method = exact - agrees with BDF at
  * rtol 1e-11 to 1e-5 of the peak tip displacement. */
 #include "common.c"
+#include "bpsim/solver.h"
 
 #include <dirent.h>
 #include <sys/stat.h>
+
+/* Flop-equivalents one input may spend integrating (see 5b below): ~1-2 s under ASan. */
+#define BP_FUZZ_WORK_FLOPS 2e9
 
 typedef enum { P_LOG, P_LIN, P_INT, P_BOOL, P_ENUM, P_LIST } bp_fuzz_kind;
 
@@ -442,6 +447,31 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
         if (m)
             bp_fuzz_fail("bp_model_create failed but returned a model");
         return 0;
+    }
+    /* 5b. a work budget for the whole run: CVODE's max_steps counts per output interval
+     * (and per segment between breaking points), and a step that fails its error or
+     * convergence test refactors the Jacobian, ~ nnz^2/n flops with KLU (n^3/3 dense).
+     * A stiff, near-singular case with a few hundred coupled states could otherwise take
+     * minutes per input (seen in CI: 200 flexural modes + 60 cable modes, 9 ms per step,
+     * 25 intervals x 3000 steps); bounding the steps keeps every input well under the
+     * fuzzer's timeout while such cases still run (and fail cleanly with
+     * CV_TOO_MUCH_WORK). */
+    {
+        const bp_jacpattern *jp = m->ode.pattern;
+        double n = jp ? jp->n : 1.0, nnz = jp ? jp->nnz : 1.0;
+        int dense_ls = c.linear_solver == BP_LS_DENSE ||
+                       (c.linear_solver == BP_LS_AUTO && n <= BP_AUTO_DENSE_MAX);
+        double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
+        double segments = ceil(c.t_end_s / c.dt_s) + 2.0 + m->n_breaks;
+        double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
+        if (cap < 3.0)
+            cap = 3.0;
+        if ((double)c.max_steps > cap) {
+            c.max_steps = (long)cap;
+            if (bp_fuzz_verbose())
+                fprintf(stderr, "work budget: solver.max_steps = %ld (n %g, nnz %g)\n",
+                        c.max_steps, n, nnz);
+        }
     }
     bp_run_result r;
     rc = bp_run(&c, m, &r, msg, sizeof msg);
