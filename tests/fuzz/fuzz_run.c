@@ -463,11 +463,11 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
                        (c.linear_solver == BP_LS_AUTO && n <= BP_AUTO_DENSE_MAX);
         double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
         double segments = ceil(c.t_end_s / c.dt_s) + 2.0 + m->n_breaks;
-        double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
-        if (cap < 3.0)
-            cap = 3.0;
-        if ((double)c.max_steps > cap) {
-            c.max_steps = (long)cap;
+        double step_cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
+        if (step_cap < 3.0)
+            step_cap = 3.0;
+        if ((double)c.max_steps > step_cap) {
+            c.max_steps = (long)step_cap;
             if (bp_fuzz_verbose())
                 fprintf(stderr, "work budget: solver.max_steps = %ld (n %g, nnz %g)\n",
                         c.max_steps, n, nnz);
