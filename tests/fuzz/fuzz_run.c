@@ -292,6 +292,25 @@ static double bp_fuzz_peak(const bp_table *t, int col)
     return v;
 }
 
+/* A work budget for one run: CVODE's max_steps counts per output interval (and per
+ * segment between breaking points), and a step that fails its error or convergence test
+ * refactors the Jacobian, ~ nnz^2/n flops with KLU (n^3/3 dense).  A stiff, near-singular
+ * case with a few hundred coupled states could otherwise take minutes per input (seen in
+ * CI: 200 flexural modes + 60 cable modes, 9 ms per step, 25 intervals x 3000 steps).
+ * Returns the largest max_steps that keeps the run within BP_FUZZ_WORK_FLOPS (at least 3):
+ * such cases still run, and fail cleanly with CV_TOO_MUCH_WORK when the budget is short. */
+static long bp_fuzz_step_cap(const bp_case *c, const bp_model *m)
+{
+    const bp_jacpattern *jp = m->ode.pattern;
+    double n = jp ? jp->n : 1.0, nnz = jp ? jp->nnz : 1.0;
+    int dense_ls = c->linear_solver == BP_LS_DENSE ||
+                   (c->linear_solver == BP_LS_AUTO && n <= BP_AUTO_DENSE_MAX);
+    double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
+    double segments = ceil(c->t_end_s / c->dt_s) + 2.0 + m->n_breaks;
+    double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
+    return cap < 3.0 ? 3 : cap > 1e9 ? 1000000000L : (long)cap;
+}
+
 /* Second opinion for the closed form: the same case by BDF at a tight tolerance must give
  * the same tip history (the README's test_linear does this for the shipped cases; here
  * for any accepted parameters, e.g. a base frequency within ulps of a resonance). */
@@ -309,7 +328,12 @@ static void bp_fuzz_exact_vs_bdf(const bp_case *c, const bp_run_result *ex)
         return;
     /* only where BDF is itself reliable: few, moderate modes over the span */
     double wmax = m->flex ? m->flex->omega_rad_s[m->flex->n - 1] : INFINITY;
-    if (!(wmax * c->t_end_s < 2000) || !(scale > 0)) {
+    long step_cap = bp_fuzz_step_cap(&cb, m);
+    if (cb.max_steps > step_cap)
+        cb.max_steps = step_cap;   /* too little budget: BDF stops, nothing is compared */
+    /* below ~1e-200 m the BDF run itself works in subnormals (atol 1e-300) and loses
+     * digits: a 1e-300 m amplitude checks nothing physical */
+    if (!(wmax * c->t_end_s < 2000) || !(scale > 1e-200)) {
         bp_model_free(m);
         return;
     }
@@ -448,30 +472,12 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
             bp_fuzz_fail("bp_model_create failed but returned a model");
         return 0;
     }
-    /* 5b. a work budget for the whole run: CVODE's max_steps counts per output interval
-     * (and per segment between breaking points), and a step that fails its error or
-     * convergence test refactors the Jacobian, ~ nnz^2/n flops with KLU (n^3/3 dense).
-     * A stiff, near-singular case with a few hundred coupled states could otherwise take
-     * minutes per input (seen in CI: 200 flexural modes + 60 cable modes, 9 ms per step,
-     * 25 intervals x 3000 steps); bounding the steps keeps every input well under the
-     * fuzzer's timeout while such cases still run (and fail cleanly with
-     * CV_TOO_MUCH_WORK). */
-    {
-        const bp_jacpattern *jp = m->ode.pattern;
-        double n = jp ? jp->n : 1.0, nnz = jp ? jp->nnz : 1.0;
-        int dense_ls = c.linear_solver == BP_LS_DENSE ||
-                       (c.linear_solver == BP_LS_AUTO && n <= BP_AUTO_DENSE_MAX);
-        double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
-        double segments = ceil(c.t_end_s / c.dt_s) + 2.0 + m->n_breaks;
-        double step_cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
-        if (step_cap < 3.0)
-            step_cap = 3.0;
-        if ((double)c.max_steps > step_cap) {
-            c.max_steps = (long)step_cap;
-            if (bp_fuzz_verbose())
-                fprintf(stderr, "work budget: solver.max_steps = %ld (n %g, nnz %g)\n",
-                        c.max_steps, n, nnz);
-        }
+    /* 5b. the work budget (bp_fuzz_step_cap) */
+    long step_cap = bp_fuzz_step_cap(&c, m);
+    if (c.max_steps > step_cap) {
+        c.max_steps = step_cap;
+        if (bp_fuzz_verbose())
+            fprintf(stderr, "work budget: solver.max_steps = %ld\n", c.max_steps);
     }
     bp_run_result r;
     rc = bp_run(&c, m, &r, msg, sizeof msg);
