@@ -2,7 +2,8 @@
  *
  * Exit status: 0 success; 2 bad input (case file, --set, command line); 3 solver failure
  * (CVODE flag, time reached and a hint on stderr); 4 output could not be written.
- * A failed run writes nothing: outputs are committed by rename only after success. */
+ * A failed run writes nothing: outputs are committed by rename only after success; a run
+ * ended by SIGINT / SIGTERM / SIGHUP exits with 128 + signal and leaves no temporaries. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -458,6 +459,12 @@ int main(int argc, char **argv)
         return EXIT_BADINPUT;
     }
     const char *cmd = argv[1];
+    /* SIGINT / SIGTERM / SIGHUP while the outputs are written remove the temporaries and
+     * end the process with 128 + signal (table.h).  bpsim sweep handles signals itself
+     * (it stops dispatching and keeps every finished point for --resume). */
+    if (!strcmp(cmd, "run") || !strcmp(cmd, "modes") || !strcmp(cmd, "compare") ||
+        !strcmp(cmd, "converge"))
+        bp_outset_catch_signals();
     if (!strcmp(cmd, "run"))
         return cmd_run(argc - 2, argv + 2);
     if (!strcmp(cmd, "modes"))
