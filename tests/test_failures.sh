@@ -250,31 +250,49 @@ for sig in INT TERM; do
   else bad "SIG$sig: status $st (the run finished before the signal?)"; fi
   no_outputs "$d" && ok "SIG$sig during the integration: no files" || bad "SIG$sig left: $(ls -A "$d")"
 done
-# during the writing: a FIFO under the temporary name holds bpsim inside its first write
-# (a reader takes 10 bytes, then keeps the FIFO open); SIGINT it there
-d="$tmp/sig-write"; mkdir -p "$d"
-sh -c 'mkfifo "$1/.history.csv.tmp.$$" && exec $4 "$2" run "$3" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$1"' \
-  sh "$d" "$BPSIM" "$good" "$dflt" >/dev/null 2>&1 &
-pid=$!
-i=0; while [ ! -p "$d/.history.csv.tmp.$pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
-( { head -c 10 >/dev/null; : > "$tmp/reading"; sleep 20; } < "$d/.history.csv.tmp.$pid" ) &
-reader=$!
-i=0; while [ ! -e "$tmp/reading" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
-if [ -e "$tmp/reading" ]; then
-  sleep 0.2
-  kill -s INT $pid 2>/dev/null; wait $pid; st=$?
-  kill $reader 2>/dev/null; wait $reader 2>/dev/null
-  [ $st -eq 130 ] && ok "SIGINT while writing history.csv ends the run (status $st)" ||
-    bad "SIGINT while writing: status $st"
-  [ ! -e "$d/history.csv" ] && [ ! -e "$d/summary.json" ] &&
-    ok "SIGINT while writing: nothing committed" || bad "SIGINT while writing committed: $(ls -A "$d")"
-  no_temporaries "$d"; st=$?
-  [ $st -ne 0 ] && echo "       (left behind: $(ls -A "$d" | tr '\n' ' '))"
-  xfail I "SIGINT while writing: the temporary files are removed" $st
-else
-  kill $pid $reader 2>/dev/null; wait $pid 2>/dev/null; wait $reader 2>/dev/null
-  bad "SIGINT while writing: bpsim never reached the write (FIFO set-up failed)"
-fi
+# during the writing: a FIFO under a temporary name holds bpsim there; signal it.
+#   - history.csv (the first file): a reader takes 10 bytes, then keeps the FIFO open,
+#     so bpsim blocks inside its write; SIGINT and SIGHUP;
+#   - summary.json (the last file, no reader): bpsim blocks in its open, with the
+#     temporaries of history.csv and snapshots.csv already written; SIGTERM.
+# Each must exit 128 + signal, commit nothing and remove every temporary (bug I).
+wdflt=$dflt; [ "$dflt" = env ] || wdflt="env --default-signal=INT,TERM,HUP"
+for spec in INT:history.csv TERM:summary.json HUP:history.csv; do
+  sig=${spec%%:*}; f=${spec#*:}
+  d="$tmp/sig-write-$sig"; mkdir -p "$d"; rm -f "$tmp/reading"
+  sh -c 'mkfifo "$1/.$5.tmp.$$" && exec $4 "$2" run "$3" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$1"' \
+    sh "$d" "$BPSIM" "$good" "$wdflt" "$f" >/dev/null 2>&1 &
+  pid=$!
+  i=0; while [ ! -p "$d/.$f.tmp.$pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
+  reader=""
+  if [ "$f" = history.csv ]; then
+    ( { head -c 10 >/dev/null; : > "$tmp/reading"; sleep 20; } < "$d/.$f.tmp.$pid" ) &
+    reader=$!
+  else   # the two files before summary.json are written: bpsim waits in open()
+    ( j=0; while [ ! -e "$d/.snapshots.csv.tmp.$pid" ] && [ $j -lt 400 ]; do sleep 0.05; j=$((j+1)); done
+      [ -e "$d/.snapshots.csv.tmp.$pid" ] && : > "$tmp/reading" ) &
+    reader=$!
+  fi
+  i=0; while [ ! -e "$tmp/reading" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
+  if [ -e "$tmp/reading" ]; then
+    sleep 0.2
+    kill -s $sig $pid 2>/dev/null
+    ( sleep 20; kill -9 $pid 2>/dev/null ) & dog=$!
+    wait $pid; st=$?
+    kill $dog $reader 2>/dev/null; wait $dog 2>/dev/null; wait $reader 2>/dev/null
+    want=130; [ $sig = TERM ] && want=143; [ $sig = HUP ] && want=129
+    [ $st -eq $want ] && ok "SIG$sig while writing $f ends the run (status $st)" ||
+      bad "SIG$sig while writing $f: status $st, want $want"
+    [ ! -e "$d/history.csv" ] && [ ! -e "$d/snapshots.csv" ] && [ ! -e "$d/summary.json" ] &&
+      ok "SIG$sig while writing $f: nothing committed" || bad "SIG$sig while writing $f committed: $(ls -A "$d")"
+    no_temporaries "$d"; st=$?
+    [ $st -ne 0 ] && echo "       (left behind: $(ls -A "$d" | tr '\n' ' '))"
+    fixed I "SIG$sig while writing $f: the temporary files are removed" $st
+  else
+    kill $pid $reader 2>/dev/null; wait $pid 2>/dev/null; wait $reader 2>/dev/null
+    bad "SIG$sig while writing $f: bpsim never reached the write (FIFO set-up failed)"
+  fi
+done
 
 echo "# case-file lines"
 # libinih (Debian: INI_MAX_LINE = 200) splits long lines; bpsim refuses them, but says 4000
