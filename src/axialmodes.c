@@ -310,6 +310,7 @@ static double polish(const axctx *c, double w, double a, double b, phase *ph)
 void bp_axialmodes_free(bp_axialmodes *m)
 {
     if (!m) return;
+    if (m->refs > 1) { --m->refs; return; }
     free(m->omega_rad_s); free(m->kb_rad_m); free(m->kc_rad_m); free(m->kb_lb); free(m->kc_lc);
     free(m->C1); free(m->C3); free(m->C4);
     free(m->sin_kb_lb); free(m->cos_kb_lb); free(m->sin_kc_lc); free(m->cos_kc_lc);
@@ -317,6 +318,12 @@ void bp_axialmodes_free(bp_axialmodes *m)
     free(m->Njj_kg); free(m->Nbj_corrected_s2); free(m->Nbj_paper_s2); free(m->Nbj_s2);
     free(m->Nbj_over_Njj_m_N);
     free(m);
+}
+
+bp_axialmodes *bp_axialmodes_ref(bp_axialmodes *m)
+{
+    if (m) m->refs = m->refs < 1 ? 2 : m->refs + 1;
+    return m;
 }
 
 int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
@@ -422,6 +429,7 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
         m->Nbj_over_Njj_m_N[j] = m->Nbj_s2[j] / m->Njj_kg[j];
     }
     free(lo); free(hi);
+    m->refs = 1;
     *out = m;
     return 0;
 fail:

@@ -117,6 +117,7 @@ int bp_cable_root(double mass_ratio, int j, double *k_lc, double *sin_klc, doubl
 void bp_cablemodes_free(bp_cablemodes *m)
 {
     if (!m) return;
+    if (m->refs > 1) { --m->refs; return; }
     free(m->k_lc); free(m->k_rad_m); free(m->omega_rad_s);
     free(m->sin_klc); free(m->cos_klc); free(m->dpsi_tip_1_m);
     free(m->Njj_kg); free(m->Nbj_corrected_s2); free(m->Nbj_paper_s2);
@@ -184,8 +185,15 @@ int bp_cablemodes_create(const bp_cable_params *p, int n, bp_cablemodes **out)
         m->Nbj_s2[j] = p->paper_projection ? m->Nbj_paper_s2[j] : m->Nbj_corrected_s2[j];
         m->Nbj_over_Njj_m_N[j] = m->Nbj_s2[j] / m->Njj_kg[j];
     }
+    m->refs = 1;
     *out = m;
     return 0;
+}
+
+bp_cablemodes *bp_cablemodes_ref(bp_cablemodes *m)
+{
+    if (m) m->refs = m->refs < 1 ? 2 : m->refs + 1;
+    return m;
 }
 
 int bp_cablemodes_psi(const bp_cablemodes *m, int j, double r_m, int deriv, double *value)

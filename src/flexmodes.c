@@ -204,6 +204,10 @@ void bp_flexmodes_free(bp_flexmodes *m)
 {
     if (!m)
         return;
+    if (m->refs > 1) {
+        --m->refs;
+        return;
+    }
     free(m->w_tilde); free(m->omega_rad_s); free(m->kappa); free(m->sigma);
     free(m->one_m_sigma); free(m->scale); free(m->psi_tip); free(m->Y_m);
     free(m->Njj_kg); free(m->Nbj_kg); free(m->Nbj_paper_kg);
@@ -271,18 +275,34 @@ int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out)
             return -1;
         }
     }
+    m->refs = 1;
     *out = m;
     return 0;
 }
 
-int bp_flexmodes_create_nd(double kappa_o, double mu_r, int n, bp_flexmodes **out)
+bp_flexmodes *bp_flexmodes_ref(bp_flexmodes *m)
+{
+    if (m)
+        m->refs = m->refs < 1 ? 2 : m->refs + 1;
+    return m;
+}
+
+int bp_flex_params_nd(double kappa_o, double mu_r, bp_flex_params *p)
 {
     /* lb = 1, mb = 1, omega_o = 1 (g = lc = 1): EI = mb omega_o^2 lb^4 / kappa_o^4. */
-    bp_flex_params p = {.EI_Nm2 = 1.0 / pow(kappa_o, 4.0), .length_m = 1.0,
-                        .mass_per_length_kg_m = 1.0, .mass_kg = 1.0 / mu_r,
-                        .cable_length_m = 1.0, .g_m_s2 = 1.0, .pendulum = isfinite(mu_r)};
-    if (!(kappa_o > 0) || !(mu_r > 0))
+    *p = (bp_flex_params){.EI_Nm2 = 1.0 / pow(kappa_o, 4.0), .length_m = 1.0,
+                          .mass_per_length_kg_m = 1.0, .mass_kg = 1.0 / mu_r,
+                          .cable_length_m = 1.0, .g_m_s2 = 1.0, .pendulum = isfinite(mu_r)};
+    return (kappa_o > 0 && mu_r > 0) ? 0 : -1;
+}
+
+int bp_flexmodes_create_nd(double kappa_o, double mu_r, int n, bp_flexmodes **out)
+{
+    bp_flex_params p;
+    if (bp_flex_params_nd(kappa_o, mu_r, &p)) {
+        *out = NULL;
         return -1;
+    }
     return bp_flexmodes_create(&p, n, out);
 }
 

@@ -160,6 +160,12 @@ static void linear_destroy(bp_model *m)
 
 int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
+    return bp_linear_create_cached(c, NULL, out, err, errlen);
+}
+
+int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                            size_t errlen)
+{
     *out = NULL;
     bp_model *m = calloc(1, sizeof *m);
     linear_impl *L = calloc(1, sizeof *L);
@@ -176,7 +182,7 @@ int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
                          .mass_kg = c->mass_kg, .cable_length_m = c->cable_length_m,
                          .g_m_s2 = c->g_m_s2, .pendulum = c->enabled};
     int n = c->flex_modes;
-    if (bp_flexmodes_create(&fp, n, &L->modes)) {
+    if (bp_modecache_flex(mc, &fp, n, &L->modes)) {
         snprintf(err, errlen, "could not compute %d beam-pendulum modes for this case", n);
         bp_model_free(m);
         return 2;

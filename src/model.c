@@ -8,14 +8,20 @@
 
 int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
+    return bp_model_create_cached(c, NULL, out, err, errlen);
+}
+
+int bp_model_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen)
+{
     *out = NULL;
     switch (c->type) {
     case BP_MODEL_LINEAR:
-        return bp_linear_create(c, out, err, errlen);
+        return bp_linear_create_cached(c, mc, out, err, errlen);
     case BP_MODEL_CABLE:
-        return bp_cable_create(c, out, err, errlen);
+        return bp_cable_create_cached(c, mc, out, err, errlen);
     case BP_MODEL_AXIAL:
-        return bp_axial_create(c, out, err, errlen);
+        return bp_axial_create_cached(c, mc, out, err, errlen);
     case BP_MODEL_DELAYED:
         return bp_delayed_create(c, out, err, errlen);
     case BP_MODEL_COUPLED:

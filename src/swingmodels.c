@@ -174,6 +174,17 @@ static bp_model *swing_model_new(const bp_case *c, int n, const char *name)
 
 int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
+    return bp_cable_create_cached(c, NULL, out, err, errlen);
+}
+
+int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+{
+    return bp_axial_create_cached(c, NULL, out, err, errlen);
+}
+
+int bp_cable_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen)
+{
     *out = NULL;
     int n = c->cable_modes;
     bp_model *m = swing_model_new(c, n, "cable");
@@ -183,7 +194,7 @@ int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
     bp_cable_params cp = {.EA_N = c->EA_N, .density_kg_m3 = c->cable_density_kg_m3,
                           .area_m2 = c->area_m2, .length_m = c->cable_length_m,
                           .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
-    if (bp_cablemodes_create(&cp, n, &S->cable)) {
+    if (bp_modecache_cable(mc, &cp, n, &S->cable)) {
         snprintf(err, errlen, "could not compute %d cable modes for this case", n);
         bp_model_free(m);
         return 2;
@@ -207,7 +218,8 @@ int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
     return 0;
 }
 
-int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen)
 {
     *out = NULL;
     int n = c->axial_modes;
@@ -222,7 +234,7 @@ int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
                           .cable_density_kg_m3 = c->cable_density_kg_m3,
                           .cable_area_m2 = c->area_m2, .cable_length_m = c->cable_length_m,
                           .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
-    if (bp_axialmodes_create(&ap, n, &S->axial)) {
+    if (bp_modecache_axial(mc, &ap, n, &S->axial)) {
         snprintf(err, errlen, "could not compute %d coupled extensional modes for this case",
                  n);
         bp_model_free(m);

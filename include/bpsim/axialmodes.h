@@ -51,6 +51,8 @@ typedef struct {
     double *Nbj_paper_s2;                /* Eq. (37) as printed, without the mp term  (s^2) */
     double *Nbj_s2;                      /* the one selected by p.paper_projection    (s^2) */
     double *Nbj_over_Njj_m_N;            /* Nbj_s2 / Njj_kg                           (m/N) */
+    int refs;                            /* references: 1 when created, + bp_axialmodes_ref;
+                                            bp_axialmodes_free drops one (modecache.h)    */
 } bp_axialmodes;
 
 /* Pole-free frequency function (Eq. 35 divided by alpha_e, so that mp = 0 is allowed):
@@ -68,7 +70,10 @@ int bp_axial_count_below(const bp_axial_params *p, double omega_rad_s, int *coun
  * properties, negative mass, n < 1), -2 if two roots could not be separated in double
  * precision (not expected: the roots are simple), -3 out of memory. */
 int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out);
+/* Drop one reference; freed with the last one (sets from bp_modecache are shared). */
 void bp_axialmodes_free(bp_axialmodes *m);
+/* Take another reference to m (returns m). */
+bp_axialmodes *bp_axialmodes_ref(bp_axialmodes *m);
 
 /* d^deriv psi_ebj/dx^deriv at x in [0, lb], and d^deriv psi_ecj/dr^deriv at r in [0, lc],
  * deriv = 0, 1, 2 (units 1/m^deriv).  The axial forces are T_b = EbAb psi_eb' and

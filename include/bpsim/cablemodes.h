@@ -38,6 +38,8 @@ typedef struct {
     double *Nbj_paper_s2;    /* rho_c Ac int u_cs psi (Eq. 26 as printed)          (s^2) */
     double *Nbj_s2;          /* the one selected by p.paper_projection             (s^2) */
     double *Nbj_over_Njj_m_N;/* N~_cbj = Nbj_s2 / Njj_kg                           (m/N) */
+    int refs;                /* references: 1 when created, + bp_cablemodes_ref;
+                                bp_cablemodes_free drops one (modecache.h)            */
 } bp_cablemodes;
 
 /* Pole-free dispersion function f(x) = x sin x - gamma cos x of x = k lc; its positive
@@ -55,7 +57,10 @@ int bp_cable_root(double mass_ratio, int j, double *k_lc, double *sin_klc, doubl
  * length, negative mass, n < 1, non-finite values), -2 on root-finding failure, -3 out of
  * memory. */
 int bp_cablemodes_create(const bp_cable_params *p, int n, bp_cablemodes **out);
+/* Drop one reference; freed with the last one (sets from bp_modecache are shared). */
 void bp_cablemodes_free(bp_cablemodes *m);
+/* Take another reference to m (returns m). */
+bp_cablemodes *bp_cablemodes_ref(bp_cablemodes *m);
 
 /* d^deriv psi_cj / dr^deriv at r (0 <= r <= lc), deriv = 0, 1, 2 (units 1/m^deriv);
  * j = 0..n-1.  At r = lc the stored accurate sin/cos of k lc are used.  Returns 0 or -1. */

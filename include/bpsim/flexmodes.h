@@ -32,6 +32,8 @@ typedef struct {
     double *Njj_kg;         /* mb int psi^2 + mp Y^2 (Eq. 7)                       */
     double *Nbj_kg;         /* mb int psi + mp Y   (DESIGN.md §3, corrected)      */
     double *Nbj_paper_kg;   /* mb int psi          (Eq. 16 as printed)            */
+    int refs;               /* references: 1 when created, + bp_flexmodes_ref;
+                               bp_flexmodes_free drops one (modecache.h)          */
 } bp_flexmodes;
 
 /* Frequency function of DESIGN.md §2 divided by cosh k:
@@ -52,7 +54,13 @@ int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out);
 /* Same for the nondimensional problem: lb = 1 m, mb = 1 kg/m, omega_o = 1 rad/s and
  * mp = 1/mu_r kg, so N_jj and N_bj come out in units of mb lb. */
 int bp_flexmodes_create_nd(double kappa_o, double mu_r, int n, bp_flexmodes **out);
+/* The physical parameters bp_flexmodes_create_nd uses.  Returns 0, or -1 on bad arguments. */
+int bp_flex_params_nd(double kappa_o, double mu_r, bp_flex_params *p);
+/* Drop one reference; the eigenset is freed with its last one (a set from bp_modecache
+ * is shared by the cache and every model built from it). */
 void bp_flexmodes_free(bp_flexmodes *m);
+/* Take another reference to m (returns m). */
+bp_flexmodes *bp_flexmodes_ref(bp_flexmodes *m);
 
 /* d^k psi_j / dx^k at x (m), k = 0..3, j = 0..n-1 (units 1/m^k). */
 double bp_flexmodes_psi(const bp_flexmodes *m, int j, double x_m, int k);

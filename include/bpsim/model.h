@@ -12,6 +12,7 @@
 #include "bpsim/flexmodes.h"
 #include "bpsim/jacpattern.h"
 #include "bpsim/layout.h"
+#include "bpsim/modecache.h"
 #include "bpsim/solver.h"
 
 #define BP_MAX_BREAKS 16
@@ -50,14 +51,27 @@ struct bp_model {
 /* Build the model the case asks for.  Returns 0, 2 for a case that cannot be built
  * (message in err), or -1 for no memory. */
 int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+/* The same with the eigensets taken from, and added to, the mode cache mc (modecache.h;
+ * NULL: bp_model_create).  The model holds references to cached sets and drops them in
+ * bp_model_free; the result is bit-for-bit the model bp_model_create builds.  Used by the
+ * linear, cable and axial models; the delayed and coupled models (delayed.c, coupled.c)
+ * compute their own sets. */
+int bp_model_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen);
 void bp_model_free(bp_model *m);
 
-/* The linear beam-pendulum model (linear.c). */
+/* The linear beam-pendulum model (linear.c); mc may be NULL. */
 int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                            size_t errlen);
 /* The prescribed-swing axial subsystems (swingmodels.c): cable + tip mass, and the
- * coupled beam-cable extension. */
+ * coupled beam-cable extension; mc may be NULL. */
 int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+int bp_cable_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen);
+int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                           size_t errlen);
 /* The paper's delayed cable coupling (delayed.c). */
 int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 
