@@ -195,6 +195,12 @@ static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, do
 
 int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen)
 {
+    return bp_run_reuse(c, m, NULL, r, err, errlen);
+}
+
+int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_result *r,
+                 char *err, size_t errlen)
+{
     memset(r, 0, sizeof *r);
     double t_start = now_s();
     int n = m->layout.n, rc = 0;
@@ -259,7 +265,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
     }
     bp_solver_opts opts = bp_solver_opts_from_case(c);
     bp_solver *s = NULL;
-    if ((rc = bp_solver_create(&m->ode, &opts, 0.0, y, &s, err, errlen))) {
+    if ((rc = bp_solver_acquire(slot, &m->ode, &opts, 0.0, y, &s, err, errlen))) {
         rc = 3;
         goto done;
     }
@@ -318,7 +324,7 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
         }
     }
     bp_solver_get_stats(s, &r->stats);
-    bp_solver_free(s);
+    bp_solver_release(slot, s, rc == 0);
 done:
     r->wall_s = now_s() - t_start;
     free(ev);

@@ -31,7 +31,13 @@ struct bp_solver {
     SUNNonlinearSolver NLS;
     bp_ode ode;
     double *slot_vals;
+    int nslots_alloc;              /* size of slot_vals                                 */
     int use_klu, adams;
+    /* the Jacobian pattern this solver was built for (BDF), to recognise a problem it
+     * can be recycled for (bp_solver_acquire) */
+    int pat_n, pat_nnz;
+    long *pat_colptr, *pat_rowind;
+    int advanced;                  /* CVode called since the last (re)init              */
     bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
     /* non-finite derivatives seen since the solver last got past one (rhs_adapter) */
     long nonfinite_count;
@@ -130,6 +136,18 @@ static int jac_adapter(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
     return 0;
 }
 
+int bp_solver_auto_klu(int n, long nnz)
+{
+    if (n <= BP_AUTO_DENSE_MAX)
+        return 0;
+    return (double)nnz <= BP_AUTO_DENSE_FILL * (double)n * (double)n;
+}
+
+static int resolve_klu(bp_linsolver ls, const bp_jacpattern *p)
+{
+    return ls == BP_LS_KLU || (ls == BP_LS_AUTO && bp_solver_auto_klu(p->n, p->nnz));
+}
+
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c)
 {
     bp_solver_opts o = {.method = c->method, .linear_solver = c->linear_solver,
@@ -193,11 +211,19 @@ int bp_solver_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
         s->acc.linear_solver = "none";
     } else {
         const bp_jacpattern *p = ode->pattern;
-        s->use_klu = o->linear_solver == BP_LS_KLU ||
-                     (o->linear_solver == BP_LS_AUTO && n > BP_AUTO_DENSE_MAX);
-        s->slot_vals = calloc((size_t)p->nslots, sizeof(double));
+        s->use_klu = resolve_klu(o->linear_solver, p);
+        s->slot_vals = calloc((size_t)(p->nslots > 0 ? p->nslots : 1), sizeof(double));
         if ((rc = check_ptr(s->slot_vals, "calloc", err, errlen)))
             goto fail;
+        s->nslots_alloc = p->nslots;
+        s->pat_n = p->n;
+        s->pat_nnz = p->nnz;
+        s->pat_colptr = malloc((size_t)(p->n + 1) * sizeof(long));
+        s->pat_rowind = malloc((size_t)(p->nnz > 0 ? p->nnz : 1) * sizeof(long));
+        if ((rc = check_ptr(s->pat_colptr && s->pat_rowind ? s : NULL, "malloc", err, errlen)))
+            goto fail;
+        memcpy(s->pat_colptr, p->colptr, (size_t)(p->n + 1) * sizeof(long));
+        memcpy(s->pat_rowind, p->rowind, (size_t)p->nnz * sizeof(long));
         if (s->use_klu) {
             s->A = SUNSparseMatrix(n, n, p->nnz, CSC_MAT, s->ctx);
             if ((rc = check_ptr(s->A, "SUNSparseMatrix", err, errlen)))
@@ -243,7 +269,10 @@ static void segment_stats(const bp_solver *s, bp_solver_stats *st)
     if (CVodeGetNumErrTestFails(s->cvode, &v) == CV_SUCCESS) st->err_test_fails += v;
     if (CVodeGetNumNonlinSolvIters(s->cvode, &v) == CV_SUCCESS) st->nonlin_iters += v;
     if (CVodeGetNumNonlinSolvConvFails(s->cvode, &v) == CV_SUCCESS) st->nonlin_conv_fails += v;
-    if (!s->adams) {
+    /* CVODE resets its own counters in CVodeReInit, the linear solver interface its
+     * counters only when the next CVode call initialises it: before that they still hold
+     * the previous segment's (or, recycled, the previous run's) counts */
+    if (!s->adams && s->advanced) {
         if (CVodeGetNumJacEvals(s->cvode, &v) == CV_SUCCESS) st->jac_evals += v;
         if (CVodeGetNumLinSolvSetups(s->cvode, &v) == CV_SUCCESS) st->lin_setups += v;
         if (CVodeGetNumLinRhsEvals(s->cvode, &v) == CV_SUCCESS) st->rhs_evals += v;
@@ -256,6 +285,7 @@ int bp_solver_reinit(bp_solver *s, double t0, const double *y0)
 {
     segment_stats(s, &s->acc);
     s->acc.reinits++;
+    s->advanced = 0;
     memcpy(N_VGetArrayPointer(s->y), y0, (size_t)s->ode.n * sizeof(double));
     return CVodeReInit(s->cvode, t0, s->y);
 }
@@ -293,6 +323,7 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
                       char *err, size_t errlen)
 {
     realtype t = 0.0;
+    s->advanced = 1;
     int flag = CVode(s->cvode, tout, s->y, &t, one_step ? CV_ONE_STEP : CV_NORMAL);
     *t_reached = t;
     if (flag < 0) {
@@ -343,5 +374,107 @@ void bp_solver_free(bp_solver *s)
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
     free(s->slot_vals);
+    free(s->pat_colptr);
+    free(s->pat_rowind);
     free(s);
+}
+
+/* --- reuse across runs ------------------------------------------------------------- */
+
+/* 1 when s was built for a problem of ode's size, method, linear solver and pattern. */
+static int compatible(const bp_solver *s, const bp_ode *ode, const bp_solver_opts *o)
+{
+    int adams = o->method == BP_METHOD_ADAMS;
+    if (s->ode.n != ode->n || s->adams != adams)
+        return 0;
+    if (adams)
+        return 1;
+    const bp_jacpattern *p = ode->pattern;
+    if (!ode->jac || !p || s->use_klu != resolve_klu(o->linear_solver, p))
+        return 0;
+    return p->n == s->pat_n && p->nnz == s->pat_nnz &&
+           !memcmp(p->colptr, s->pat_colptr, (size_t)(p->n + 1) * sizeof(long)) &&
+           !memcmp(p->rowind, s->pat_rowind, (size_t)p->nnz * sizeof(long));
+}
+
+/* Put a compatible solver in the state bp_solver_create leaves a new one in, for the new
+ * problem (ode: its RHS, Jacobian and user data; o: its tolerances and limits) at
+ * (t0, y0).  CVodeReInit resets the step, order, history and CVODE's counters; the
+ * options it keeps are set again; the linear solver interface resets its counters and
+ * the linear solver (SUNLinSolInitialize: KLU redoes its symbolic analysis, dense
+ * nothing) at the first CVode call, as after CVodeInit. */
+static int recycle(bp_solver *s, const bp_ode *ode, const bp_solver_opts *o, double t0,
+                   const double *y0, char *err, size_t errlen)
+{
+    s->ode = *ode;
+    if (!s->adams) {
+        int ns = ode->pattern->nslots;
+        if (ns > s->nslots_alloc) {
+            double *v = realloc(s->slot_vals, (size_t)ns * sizeof(double));
+            if (check_ptr(v, "realloc", err, errlen))
+                return -1;
+            s->slot_vals = v;
+            s->nslots_alloc = ns;
+        }
+        memset(s->slot_vals, 0, (size_t)s->nslots_alloc * sizeof(double));
+    }
+    s->nonfinite_count = 0;
+    s->nonfinite_t0_s = 0.0;
+    s->poisoned = 0;
+    s->advanced = 0;
+    const char *ls = s->acc.linear_solver;
+    memset(&s->acc, 0, sizeof s->acc);
+    s->acc.linear_solver = ls;
+    memcpy(N_VGetArrayPointer(s->y), y0, (size_t)ode->n * sizeof(double));
+    int rc;
+    if ((rc = check_flag(CVodeReInit(s->cvode, t0, s->y), "CVodeReInit", err, errlen)) ||
+        (rc = check_flag(CVodeSStolerances(s->cvode, o->rtol, o->atol), "CVodeSStolerances",
+                         err, errlen)) ||
+        (rc = check_flag(CVodeSetMaxNumSteps(s->cvode, o->max_steps), "CVodeSetMaxNumSteps",
+                         err, errlen)) ||
+        /* 0 restores the default (no limit) */
+        (rc = check_flag(CVodeSetMaxStep(s->cvode, o->max_step_s > 0 ? o->max_step_s : 0.0),
+                         "CVodeSetMaxStep", err, errlen)))
+        return rc;
+    return 0;
+}
+
+int bp_solver_acquire(bp_solver_slot *slot, const bp_ode *ode, const bp_solver_opts *o,
+                      double t0, const double *y0, bp_solver **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    if (slot && slot->idle) {
+        bp_solver *s = slot->idle;
+        slot->idle = NULL;
+        if (compatible(s, ode, o) && recycle(s, ode, o, t0, y0, NULL, 0) == 0) {
+            slot->reused++;
+            *out = s;
+            return 0;
+        }
+        bp_solver_free(s);      /* another shape (or a failed re-init): start afresh */
+    }
+    int rc = bp_solver_create(ode, o, t0, y0, out, err, errlen);
+    if (!rc && slot)
+        slot->created++;
+    return rc;
+}
+
+void bp_solver_release(bp_solver_slot *slot, bp_solver *s, int reusable)
+{
+    if (!s)
+        return;
+    if (!slot || !reusable) {
+        bp_solver_free(s);
+        return;
+    }
+    bp_solver_free(slot->idle);
+    slot->idle = s;
+}
+
+void bp_solver_slot_clear(bp_solver_slot *slot)
+{
+    if (!slot)
+        return;
+    bp_solver_free(slot->idle);
+    slot->idle = NULL;
 }

@@ -10,8 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "bpsim/flexmodes.h"
+#include "bpsim/modecache.h"
 #include "bpsim/model.h"
 #include "bpsim/run.h"
 
@@ -69,56 +71,79 @@ int bp_sweep_header(const bp_sweep_plan *p, int full, char *buf, size_t len)
 }
 
 struct bp_sweep_cache {
-    int valid, nd, n;
-    bp_flex_params fp;
-    double kappa_o, mu_r;
-    bp_flexmodes *fm;
+    bp_modecache *mc;       /* eigensets of this worker (LRU, modecache.h)              */
+    int reuse_modes;        /* models take their eigensets from mc                      */
+    int reuse_solver;       /* consecutive CVODE runs recycle one solver (solver.h)      */
+    bp_solver_slot slot;
+    long points;
 };
 
-bp_sweep_cache *bp_sweep_cache_new(void) { return calloc(1, sizeof(bp_sweep_cache)); }
+bp_sweep_cache *bp_sweep_cache_new(void)
+{
+    bp_sweep_cache *k = calloc(1, sizeof *k);
+    if (!k) return NULL;
+    k->mc = bp_modecache_new(0);
+    if (!k->mc) { free(k); return NULL; }
+    /* BPSIM_SWEEP_REUSE (undocumented knob for make bench and the tests): 0 / none turns
+     * both reuses off, modes / solver keeps only that one; anything else, or unset: both */
+    const char *e = getenv("BPSIM_SWEEP_REUSE");
+    int none = e && (!strcmp(e, "0") || !strcmp(e, "none"));
+    k->reuse_modes = !none && !(e && !strcmp(e, "solver"));
+    k->reuse_solver = !none && !(e && !strcmp(e, "modes"));
+    return k;
+}
+
+void bp_sweep_cache_get_stats(const bp_sweep_cache *k, bp_sweep_cache_stats *st)
+{
+    memset(st, 0, sizeof *st);
+    if (!k) return;
+    bp_modecache_get_stats(k->mc, &st->modes);
+    st->solvers_created = k->slot.created;
+    st->solvers_reused = k->slot.reused;
+    st->points = k->points;
+    st->reuse_modes = k->reuse_modes;
+    st->reuse_solver = k->reuse_solver;
+}
 
 void bp_sweep_cache_free(bp_sweep_cache *k)
 {
     if (!k) return;
-    bp_flexmodes_free(k->fm);
+    const char *e = getenv("BPSIM_SWEEP_STATS");
+    if (e && *e && strcmp(e, "0")) {
+        bp_sweep_cache_stats st;
+        bp_sweep_cache_get_stats(k, &st);
+        fprintf(stderr, "bpsim: worker %ld: %ld points; modes cache (%s): %ld hits, %ld misses, "
+                "%ld evictions; CVODE solver (%s): %ld reused, %ld created\n", (long)getpid(),
+                st.points, st.reuse_modes ? "on" : "off", st.modes.hits, st.modes.misses,
+                st.modes.evictions, st.reuse_solver ? "on" : "off", st.solvers_reused,
+                st.solvers_created);
+    }
+    bp_solver_slot_clear(&k->slot);
+    bp_modecache_free(k->mc);
     free(k);
 }
 
-/* The first N_MODE_COLS flexural modes of case c (reused when the last point had the same
- * beam-pendulum parameters).  NULL when the case has no flexural beam. */
-static const bp_flexmodes *cached_modes(bp_sweep_cache *k, const bp_case *c)
+/* The first N_MODE_COLS flexural modes of case c, from the worker's mode cache (a new
+ * reference: bp_flexmodes_free it).  NULL when the case has no flexural beam. */
+static bp_flexmodes *cached_modes(bp_sweep_cache *k, const bp_case *c)
 {
-    bp_flex_params fp;
-    memset(&fp, 0, sizeof fp);
-    int nd = c->nondimensional;
-    double ko = NAN, mr = NAN;
-    if (nd) {
-        ko = c->kappa_o;
-        mr = c->enabled ? c->mu_r : INFINITY;
-    } else {
-        if (!isfinite(c->EI_Nm2) || !isfinite(c->length_m) || !isfinite(c->mass_per_length_kg_m) ||
-            !isfinite(c->cable_length_m))
+    bp_flexmodes *fm = NULL;
+    if (c->nondimensional) {
+        if (bp_modecache_flex_nd(k ? k->mc : NULL, c->kappa_o, c->enabled ? c->mu_r : INFINITY,
+                                 N_MODE_COLS, &fm))
             return NULL;
-        fp = (bp_flex_params){c->EI_Nm2, c->length_m, c->mass_per_length_kg_m,
-                              c->enabled ? c->mass_kg : 0.0, c->cable_length_m, c->g_m_s2,
-                              c->enabled};
+        return fm;
     }
-    if (k->valid && k->nd == nd && k->n == N_MODE_COLS &&
-        (nd ? (k->kappa_o == ko && k->mu_r == mr) : !memcmp(&k->fp, &fp, sizeof fp)))
-        return k->fm;
-    bp_flexmodes_free(k->fm);
-    k->fm = NULL;
-    k->valid = 0;
-    int rc = nd ? bp_flexmodes_create_nd(ko, mr, N_MODE_COLS, &k->fm)
-                : bp_flexmodes_create(&fp, N_MODE_COLS, &k->fm);
-    if (rc) { k->fm = NULL; return NULL; }
-    k->valid = 1;
-    k->nd = nd;
-    k->n = N_MODE_COLS;
-    k->fp = fp;
-    k->kappa_o = ko;
-    k->mu_r = mr;
-    return k->fm;
+    if (!isfinite(c->EI_Nm2) || !isfinite(c->length_m) || !isfinite(c->mass_per_length_kg_m) ||
+        !isfinite(c->cable_length_m))
+        return NULL;
+    bp_modecache *mc = k ? k->mc : NULL;
+    bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m,
+                         c->enabled ? c->mass_kg : 0.0, c->cable_length_m, c->g_m_s2,
+                         c->enabled};
+    if (bp_modecache_flex(mc, &fp, N_MODE_COLS, &fm))
+        return NULL;
+    return fm;
 }
 
 static void mode_values(const bp_flexmodes *fm, double *v)
@@ -280,8 +305,9 @@ int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
     }
     v[R_KAPPA_O] = bp_case_kappa_o(&c);
     v[R_MU_R] = bp_case_mu_r(&c);
+    if (k) k->points++;
     if (p->modes_only) {
-        const bp_flexmodes *fm = cached_modes(k, &c);
+        bp_flexmodes *fm = cached_modes(k, &c);
         if (!fm) {
             snprintf(status, sizeof status, "input: the flexural eigenset needs beam.EI_Nm2 "
                      "(or beam.kappa_o), beam.length_m, beam.mass_per_length_kg_m and "
@@ -291,11 +317,12 @@ int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
         v[R_KAPPA_O] = fm->kappa_o;
         v[R_MU_R] = fm->mu_r;
         mode_values(fm, v);
+        bp_flexmodes_free(fm);
         ok = 1;
         goto out;
     }
     bp_model *m = NULL;
-    int rc = bp_model_create(&c, &m, err, sizeof err);
+    int rc = bp_model_create_cached(&c, k && k->reuse_modes ? k->mc : NULL, &m, err, sizeof err);
     if (rc) {
         snprintf(status, sizeof status, rc < 0 ? "memory: out of memory building the model"
                                                 : "input: %s", err);
@@ -304,11 +331,12 @@ int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
     if (m->flex) {
         mode_values(m->flex, v);
     } else {
-        const bp_flexmodes *fm = cached_modes(k, &c);
+        bp_flexmodes *fm = cached_modes(k, &c);
         if (fm) mode_values(fm, v);
+        bp_flexmodes_free(fm);
     }
     bp_run_result r;
-    rc = bp_run(&c, m, &r, err, sizeof err);
+    rc = bp_run_reuse(&c, m, k && k->reuse_solver ? &k->slot : NULL, &r, err, sizeof err);
     v[R_STEPS] = (double)r.stats.steps;
     v[R_RHS] = (double)r.stats.rhs_evals;
     v[R_JAC] = (double)r.stats.jac_evals;

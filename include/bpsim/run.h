@@ -22,6 +22,12 @@ typedef struct {
 /* Run the model.  Returns 0, 3 on a solver failure (err: CVODE flag, time reached, hint),
  * or -1 on no memory. */
 int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen);
+/* The same, taking the CVODE solver from slot and leaving it there for the next run when
+ * this one succeeded (bp_solver_acquire: recycled when the ODE's size, method, linear
+ * solver and pattern match; results and statistics identical to bp_run's).  slot NULL:
+ * bp_run.  The delay models' DDE driver (dde.c) always builds its own solver. */
+int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_result *r,
+                 char *err, size_t errlen);
 void bp_run_result_free(bp_run_result *r);
 
 /* Peak |value| of column `col` of the history and its time. */

@@ -43,6 +43,12 @@ typedef struct bp_solver bp_solver;
  * make bench (docs/bench.md): dense is > 5 % faster only at <= 4 states, KLU > 5 % faster
  * from 10 states on; the fitted crossover is at 5-6 states. */
 #define BP_AUTO_DENSE_MAX 6
+/* Above BP_AUTO_DENSE_MAX, auto also uses the dense solver when the Jacobian pattern is
+ * denser than this fraction of n^2 (nnz > BP_AUTO_DENSE_FILL n^2).  MEASURED: see below. */
+#define BP_AUTO_DENSE_FILL 1.0
+
+/* 1 when linear_solver = auto uses KLU for an n x n Jacobian with nnz stored entries. */
+int bp_solver_auto_klu(int n, long nnz);
 
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c);
 
@@ -63,5 +69,30 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
 int bp_solver_dky(bp_solver *s, double t, int k, double *out);
 void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st);
 void bp_solver_free(bp_solver *s);
+
+/* Reuse of the CVODE memory across runs (a sweep worker's consecutive points): a slot
+ * keeps the solver of the last run.  bp_solver_acquire recycles it when the new problem
+ * has the same size, method, resolved linear solver (dense / KLU) and Jacobian pattern
+ * (n, colptr, rowind equal): CVodeReInit, then the tolerances, max_steps and max_step
+ * set again (CVODE keeps options across a re-init), the statistics and the non-finite
+ * breaker reset; the matrix, the linear and nonlinear solvers and the vectors are kept.
+ * The result is identical to a new solver's: CVodeReInit resets exactly what CVodeInit
+ * initialises, and the first CVode call re-initialises the linear solver interface
+ * (counters) and the linear solver (KLU: a new symbolic analysis and full factorization,
+ * as for a new solver; SUNDIALS 6.4 does this on every re-init, also at breakpoints).
+ * A stop time is never cleared (SUNDIALS 6.4 has no CVodeClearStopTime): set one before
+ * advancing, as bp_run does.  Otherwise (slot NULL, empty or incompatible) it is
+ * bp_solver_create.  Statistics are per acquisition. */
+typedef struct {
+    bp_solver *idle;      /* the solver kept for the next run (NULL: none)              */
+    long created, reused; /* acquisitions that built a new solver / recycled the idle one */
+} bp_solver_slot;
+int bp_solver_acquire(bp_solver_slot *slot, const bp_ode *ode, const bp_solver_opts *o,
+                      double t0, const double *y0, bp_solver **out, char *err, size_t errlen);
+/* Give s back: kept in the slot when reusable (the run succeeded), freed otherwise or
+ * when slot is NULL. */
+void bp_solver_release(bp_solver_slot *slot, bp_solver *s, int reusable);
+/* Free the kept solver. */
+void bp_solver_slot_clear(bp_solver_slot *slot);
 
 #endif

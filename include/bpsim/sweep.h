@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "bpsim/case.h"
+#include "bpsim/modecache.h"
 
 #define BP_SWEEP_MAX_AXES 8
 #define BP_SWEEP_MAX_POINTS 10000000L    /* points of one sweep                      */
@@ -65,11 +66,22 @@ int bp_sweep_header(const bp_sweep_plan *p, int full, char *buf, size_t len);
 /* Number of columns of a result row. */
 int bp_sweep_ncols(const bp_sweep_plan *p);
 
-/* Reused between the points one worker computes (the last eigenset, for modes-only
- * points and the w~ columns). */
+/* What one worker keeps between the points it computes (docs/batch.md, throughput): a
+ * mode cache (modecache.h: the eigensets of its models, of --modes-only points and of the
+ * w~ columns, keyed by their exact parameters) and the CVODE solver of the last run,
+ * recycled when the next point's ODE has the same shape (bp_solver_acquire).  Both leave
+ * every row byte-identical.  BPSIM_SWEEP_REUSE=0 (or none, modes, solver) turns them off
+ * for comparisons (the eigensets of the w~ columns and --modes-only stay cached);
+ * BPSIM_SWEEP_STATS=1 makes bp_sweep_cache_free print the counts on stderr. */
 typedef struct bp_sweep_cache bp_sweep_cache;
+typedef struct {
+    bp_modecache_stats modes;
+    long solvers_created, solvers_reused, points;
+    int reuse_modes, reuse_solver;
+} bp_sweep_cache_stats;
 bp_sweep_cache *bp_sweep_cache_new(void);
 void bp_sweep_cache_free(bp_sweep_cache *k);
+void bp_sweep_cache_get_stats(const bp_sweep_cache *k, bp_sweep_cache_stats *st);
 
 /* Compute point i and format its result row (no trailing newline) into line.  A point
  * that fails still gives a row: NaN results and status "<class>: <reason>".  hist_dir:
