@@ -256,8 +256,27 @@ int bp_sweep_store_get(const char *dir, const char *fingerprint, long i, int *ok
     return 1;
 }
 
-/* Remove dir's temporaries (".NAME.HOST.PID.tmp") older than a minute: every file is
- * written in well under a second, so older ones are orphans of killed writers. */
+/* A writer's temporary: ".NAME.HOST.PID.tmp" (the sweep store) or ".NAME.tmp.PID"
+ * (bp_outset, which writes the per-point histories). */
+static int is_temporary(const char *name)
+{
+    size_t l = strlen(name);
+    if (name[0] != '.' || l < 5)
+        return 0;
+    if (!strcmp(name + l - 4, ".tmp"))
+        return 1;
+    const char *t = strstr(name, ".tmp.");
+    if (!t || !t[5])
+        return 0;
+    for (t += 5; *t; ++t)
+        if (*t < '0' || *t > '9')
+            return 0;
+    return 1;
+}
+
+/* Remove dir's temporaries older than a minute: every file is written in well under a
+ * second, so older ones are orphans of killed writers (age, not a dead PID, decides: the
+ * writer may be a live process on another host of a shared file system). */
 static void clean_dir(const char *dir)
 {
     DIR *d = opendir(dir);
@@ -265,8 +284,7 @@ static void clean_dir(const char *dir)
     time_t now = time(NULL);
     struct dirent *e;
     while ((e = readdir(d))) {
-        size_t l = strlen(e->d_name);
-        if (e->d_name[0] != '.' || l < 5 || strcmp(e->d_name + l - 4, ".tmp"))
+        if (!is_temporary(e->d_name))
             continue;
         char path[1500];
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
@@ -283,6 +301,20 @@ void bp_sweep_store_clean(const char *dir)
     snprintf(pdir, sizeof pdir, "%s/points", dir);
     clean_dir(pdir);
     clean_dir(dir);
+    /* per-point histories: DIR/histories/pNNNNNNNN/ */
+    snprintf(pdir, sizeof pdir, "%s/histories", dir);
+    DIR *d = opendir(pdir);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        if (e->d_name[0] != 'p')
+            continue;
+        char sub[1500];
+        snprintf(sub, sizeof sub, "%s/%s", pdir, e->d_name);
+        clean_dir(sub);
+    }
+    closedir(d);
 }
 
 static int same_dir(const char *a, const char *b)

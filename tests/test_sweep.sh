@@ -86,6 +86,15 @@ pk=$(col "$tmp/kh/sweep.csv" wL_peak_m)
 hm=$(awk -F, 'NR > 1 { v = $3 < 0 ? -$3 : $3; if (v > m) m = v } END { printf "%.10g", m }' "$tmp/kh/histories/p00000000/history.csv" 2>/dev/null)
 [ -n "$hm" ] && [ "$pk" = "$hm" ] && [ -f "$tmp/kh/histories/p00000000/summary.json" ]
 check $? "--keep-histories writes the point's history; its max |wL| is the row's wL_peak_m ($pk)"
+# orphans of killed writers (bp_outset's ".NAME.tmp.PID" under histories/, the store's
+# ".NAME.HOST.PID.tmp") are removed on --resume once older than a minute; fresh ones stay
+h="$tmp/kh/histories/p00000000"
+: > "$h/.history.csv.tmp.99999"; : > "$tmp/kh/.sweep.csv.host.99999.tmp"; : > "$h/.summary.json.tmp.99998"
+touch -d '2 minutes ago' "$h/.history.csv.tmp.99999" "$tmp/kh/.sweep.csv.host.99999.tmp"
+"$BPSIM" sweep "$case_ini" --vary beam.mu_r=50 --keep-histories -o "$tmp/kh" --resume 2>/dev/null
+[ ! -e "$h/.history.csv.tmp.99999" ] && [ ! -e "$tmp/kh/.sweep.csv.host.99999.tmp" ] && [ -e "$h/.summary.json.tmp.99998" ]
+check $? "--resume removes orphaned temporaries older than a minute (histories too), keeps fresh ones"
+rm -f "$h/.summary.json.tmp.99998"
 
 echo "-- 2. interrupted sweeps resume to the same file"
 slow_ini="$tmp/slow.ini"
