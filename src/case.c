@@ -3,8 +3,16 @@
  * One table lists every key: its section, type, unit, default, allowed range and help.
  * The parser, the override grammar, the validator, `bpsim keys` and the README's
  * case-file reference all come from it, so a key cannot be documented in one place and
- * behave differently in another.  Line numbers come from a counting reader passed to
- * ini_parse_stream (Debian builds inih without INI_HANDLER_LINENO). */
+ * behave differently in another.
+ *
+ * Lines: libinih (ini_parse_stream) keeps the grammar - sections, key = value, the
+ * inline comment " ;", its error line numbers - but Debian builds it with INI_MAX_LINE =
+ * 200 and without INI_HANDLER_LINENO.  So the reader below reads every physical line in
+ * full itself (any length), counts it, and hands libinih one line per physical line:
+ * blank for a comment line, the line itself when it fits, and for a longer key line the
+ * same line reduced (inline comment and white space removed; the value kept aside and
+ * given to the handler in place of an empty one), so that sections, duplicate keys and
+ * every error keep their meaning and their line numbers. */
 #include "bpsim/case.h"
 
 #include <ctype.h>
@@ -152,6 +160,10 @@ typedef struct {
     int given_line[N_KEYS];
     int failed;
     FILE *fp;
+    char *buf;            /* the physical line (getline)                              */
+    size_t cap;
+    char *long_value;     /* value of the current line when too long for libinih      */
+    char section[64];     /* the current section, for the messages of the reader      */
 } parse_ctx;
 
 __attribute__((format(printf, 6, 7)))
@@ -162,6 +174,8 @@ static void set_err(bp_case_error *err, const char *file, int line, const char *
     err->line = line;
     snprintf(err->key, sizeof err->key, "%s", key ? key : "");
     snprintf(err->value, sizeof err->value, "%s", value ? value : "");
+    if (value && strlen(value) >= sizeof err->value)   /* a long list: say it is cut */
+        memcpy(err->value + sizeof err->value - 4, "...", 4);
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(err->message, sizeof err->message, fmt, ap);
@@ -295,40 +309,40 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
     case K_LIST: {
         double *arr = (double *)field;
         int *count = (int *)((char *)c + k->count_offset);
-        int n = 0;
-        char buf[4096];
-        if (strlen(value) >= sizeof buf) {
-            set_err(err, file, line, full, "(too long)",
-                    "list value longer than %d characters", (int)sizeof buf - 1);
+        int n = 0, rc = 0;
+        char *buf = strdup(value);   /* any length: the limits are BP_MAX_LIST values */
+        if (!buf) {                  /* and, in a file, BP_MAX_LINE characters        */
+            set_err(err, file, line, full, "", "no memory for the list%s", "");
             return 2;
         }
-        snprintf(buf, sizeof buf, "%s", value);
         char *save = NULL;
-        for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        for (char *tok = strtok_r(buf, ",", &save); tok && !rc;
+             tok = strtok_r(NULL, ",", &save)) {
             double v;
             if (n == BP_MAX_LIST) {
                 snprintf(msg, sizeof msg, "more than %d values", BP_MAX_LIST);
                 set_err(err, file, line, full, value, "%s", msg);
-                return 2;
-            }
-            if (parse_number(tok, 0, &v)) {
-                snprintf(msg, sizeof msg, "'%s' is not a number (allowed: %s)", tok, range);
+                rc = 2;
+            } else if (parse_number(tok, 0, &v)) {
+                snprintf(msg, sizeof msg, "'%.64s%s' is not a number (allowed: %s)", tok,
+                         strlen(tok) > 64 ? "..." : "", range);
                 set_err(err, file, line, full, value, "%s", msg);
-                return 2;
-            }
-            if (!in_range(k, v)) {
+                rc = 2;
+            } else if (!in_range(k, v)) {
                 snprintf(msg, sizeof msg, "%g is out of range (allowed: %s)", v, range);
                 set_err(err, file, line, full, value, "%s", msg);
-                return 2;
-            }
-            if (n && !(v > arr[n - 1])) {
+                rc = 2;
+            } else if (n && !(v > arr[n - 1])) {
                 set_err(err, file, line, full, value, "values must ascend strictly%s", "");
-                return 2;
+                rc = 2;
+            } else {
+                arr[n++] = v;
             }
-            arr[n++] = v;
         }
-        *count = n;
-        return 0;
+        free(buf);
+        if (!rc)
+            *count = n;
+        return rc;
     }
     default: {
         double v;
@@ -356,33 +370,141 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
     }
 }
 
+/* libinih's scan for the end of a name, a value or a section name (ini.c,
+ * find_chars_or_comment, built with INI_ALLOW_INLINE_COMMENTS and the prefix ";"): the
+ * first of `chars`, or an inline comment, a ';' right after white space. */
+static char *ini_scan(char *s, const char *chars)
+{
+    int was_space = 0;
+    while (*s && (!chars || !strchr(chars, *s)) && !(was_space && *s == ';')) {
+        was_space = isspace((unsigned char)*s);
+        ++s;
+    }
+    return s;
+}
+
+static char *rstrip(char *s)
+{
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1]))
+        s[--n] = 0;
+    return s;
+}
+
+/* Give libinih `text` (len characters) as this line. */
+static char *hand(char *str, const char *text, size_t len)
+{
+    memcpy(str, text, len);
+    str[len] = '\n';
+    str[len + 1] = 0;
+    return str;
+}
+
+/* Give libinih "name<sep>value" as this line. */
+static char *hand_kv(char *str, const char *name, size_t nl, char sep, const char *value,
+                     size_t vl)
+{
+    memcpy(str, name, nl);
+    str[nl] = sep;
+    hand(str + nl + 1, value, vl);
+    return str;
+}
+
+/* Refuse the current line: "KEY = VALUE...: line too long (N characters; at most M)". */
+static void line_too_long(parse_ctx *p, const char *what, const char *key, const char *value,
+                          size_t n, size_t most)
+{
+    if (p->failed)
+        return;
+    char k[128], v[64];
+    if (key && *key && p->section[0] && strlen(key) < 64)
+        snprintf(k, sizeof k, "%s.%s", p->section, key);
+    else
+        snprintf(k, sizeof k, "%.40s%s", key ? key : "", key && strlen(key) > 40 ? "..." : "");
+    snprintf(v, sizeof v, "%.40s%s", value ? value : "", value && strlen(value) > 40 ? "..." : "");
+    set_err(p->err, p->file, p->line, k, v, "%s too long (%zu characters; at most %zu)", what,
+            n, most);
+    p->failed = 1;
+}
+
+/* A line longer than libinih takes (num - 2 characters and the newline). */
+static char *long_line(parse_ctx *p, char *s, char *str, int num)
+{
+    size_t room = (size_t)num - 2;
+    if (*s == '[') {
+        char *e = ini_scan(s + 1, "]");
+        if (*e != ']')                    /* no ']': libinih's malformed-line error */
+            return hand(str, "[", 1);
+        size_t n = (size_t)(e - s) + 1;   /* the rest of the line is ignored by libinih */
+        if (n > room) {
+            *e = 0;
+            line_too_long(p, "section line", s, "", n, room);
+            return hand(str, "", 0);
+        }
+        return hand(str, s, n);
+    }
+    char *e = ini_scan(s, "=:");
+    if (*e != '=' && *e != ':')           /* no '=': malformed, here as in libinih */
+        return hand(str, "?", 1);
+    char sep = *e;
+    *e = 0;
+    char *name = rstrip(s), *value = e + 1, *ve = ini_scan(value, NULL);
+    *ve = 0;
+    while (isspace((unsigned char)*value))
+        ++value;
+    rstrip(value);
+    size_t nl = strlen(name), vl = strlen(value), n = nl + 1 + vl;
+    if (n <= room)                        /* the same line without comment and blanks */
+        return hand_kv(str, name, nl, sep, value, vl);
+    if (nl + 1 > room) {                  /* no key is that long: libinih must see it */
+        line_too_long(p, "key name", name, value, nl, room - 1);
+        return hand(str, "", 0);
+    }
+    if (n > BP_MAX_LINE) {
+        line_too_long(p, "line", name, value, n, BP_MAX_LINE);
+        return hand(str, "", 0);
+    }
+    /* libinih gets "name =" (it tracks the section, the handler checks the key); the
+     * handler takes the value from here */
+    p->long_value = strdup(value);
+    if (!p->long_value) {
+        if (!p->failed)
+            set_err(p->err, p->file, p->line, name, "", "no memory for a %zu-character line",
+                    n);
+        p->failed = 1;
+        return hand(str, "", 0);
+    }
+    return hand_kv(str, name, nl, sep, "", 0);
+}
+
+/* The reader given to ini_parse_stream: one physical line per call, counted. */
 static char *counting_reader(char *str, int num, void *stream)
 {
     parse_ctx *p = stream;
-    char *r = fgets(str, num, p->fp);
-    if (r) {
-        p->line++;
-        /* an indented key would read as a continuation of the previous line in inih:
-         * indentation carries no meaning in a case file, so drop it */
-        size_t lead = strspn(r, " \t");
-        if (lead)
-            memmove(r, r + lead, strlen(r + lead) + 1);
-        size_t len = strlen(r);
-        if (len == (size_t)num - 1 - lead && r[len - 1] != '\n' && !feof(p->fp)) {
-            /* inih would split the line silently; refuse it instead */
-            if (!p->failed) {
-                char lim[32];
-                snprintf(lim, sizeof lim, "%d", num - 2);
-                set_err(p->err, p->file, p->line, "", "",
-                        "line longer than %s characters (the limit of Debian's libinih): "
-                        "split long lists with --set or shorten the line", lim);
-                p->failed = 1;
-            }
-            int ch;
-            while ((ch = fgetc(p->fp)) != EOF && ch != '\n') {}
-        }
+    free(p->long_value);
+    p->long_value = NULL;
+    if (num < 3 || getline(&p->buf, &p->cap, p->fp) < 0)
+        return NULL;
+    p->line++;
+    char *s = p->buf;                     /* a NUL byte ends the line, as for fgets */
+    if (p->line == 1 && !strncmp(s, "\xEF\xBB\xBF", 3))
+        s += 3;                           /* UTF-8 byte-order mark (libinih skips it too) */
+    /* white space around a line carries no meaning (libinih would read an indented line
+     * as the continuation of the previous value); this also drops the CR of CRLF */
+    while (isspace((unsigned char)*s))
+        ++s;
+    rstrip(s);
+    if (!*s || *s == ';' || *s == '#')    /* blank or comment line: any length */
+        return hand(str, "", 0);
+    if (*s == '[') {                      /* the section, for the reader's messages */
+        char *e = ini_scan(s + 1, "]");
+        if (*e == ']')
+            snprintf(p->section, sizeof p->section, "%.*s", (int)(e - s - 1), s + 1);
     }
-    return r;
+    size_t len = strlen(s);
+    if (len + 2 <= (size_t)num)
+        return hand(str, s, len);
+    return long_line(p, s, str, num);
 }
 
 static int on_ini_entry(void *user, const char *section, const char *name, const char *value)
@@ -392,6 +514,8 @@ static int on_ini_entry(void *user, const char *section, const char *name, const
         return 1;
     if (!name) /* a section header: checked on its first key, or here when empty */
         return 1;
+    if (p->long_value)   /* a line too long for libinih: the reader kept its value */
+        value = p->long_value;
     char full[256];
     snprintf(full, sizeof full, "%s.%s", section, name);
     if (!section_known(section)) {
@@ -670,6 +794,8 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
     }
     int rc = ini_parse_stream(counting_reader, &p, on_ini_entry, &p);
     fclose(p.fp);
+    free(p.buf);
+    free(p.long_value);
     if (p.failed)
         return 2;
     if (rc != 0) {

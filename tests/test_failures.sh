@@ -295,18 +295,102 @@ for spec in INT:history.csv TERM:summary.json HUP:history.csv; do
 done
 
 echo "# case-file lines"
-# libinih (Debian: INI_MAX_LINE = 200) splits long lines; bpsim refuses them, but says 4000
+# bpsim reads each physical line itself and hands libinih (Debian: INI_MAX_LINE = 200) a
+# blank line for a comment, the line when it fits, or the reduced key line; longer key
+# lines keep their value aside; only a key = value longer than 16384 characters is refused
 { printf '; %0240d\n' 0; cat "$good"; } > "$tmp/longcomment.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/longcomment.ini" -o "$tmp/lc"; st=$?
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-xfail C "a 242-character comment line is accepted" $st
+fixed C "a 242-character comment line is accepted" $st
+"$BPSIM" run "$good" -o "$tmp/lc0" >/dev/null 2>&1
+for form in '; %05000d' '# %05000d' '   ;%05000d' '\t# %05000d'; do
+  { printf "$form\\n" 0; cat "$good"; } > "$tmp/lc5k.ini"
+  if run_expect 0 "" -- "$BPSIM" run "$tmp/lc5k.ini" -o "$tmp/lc5k" &&
+     cmp -s "$tmp/lc0/history.csv" "$tmp/lc5k/history.csv"; then
+    ok "a 5000-character comment line ('$(printf "$form" 0 | cut -c1-4)...'): accepted, same results"
+  else bad "5000-character comment line '$form': exit $rc: $(head -c 200 "$tmp/err")"; fi
+done
 snap=$(awk 'BEGIN { for (i = 1; i <= 40; i++) printf "%s%.3f", (i > 1 ? ", " : ""), i * 0.02 }')
 { cat "$good" | sed '/^snapshots_s/d'; echo "snapshots_s = $snap"; } > "$tmp/longlist.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/longlist.ini" -o "$tmp/ll"
 st=$?
-if [ "$st" -ne 0 ] && ! grep -q "longer than 4000" "$tmp/err"; then st=0; fi  # a truthful refusal is fine
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-fixed C "a 40-value snapshots_s line (${#snap} characters): accepted, or refused with the real limit" $st
+fixed C "a 40-value snapshots_s line (${#snap} characters): accepted" $st
+[ "$st" -eq 0 ] && [ "$(head -1 "$tmp/ll/snapshots.csv" | tr ',' '\n' | grep -c '^w_m_at_')" -eq 40 ] &&
+  ok "the 40 snapshots are all taken" || bad "40 snapshots: $(head -1 "$tmp/ll/snapshots.csv" | head -c 200)"
+# the longest list bpsim takes: 64 values with 17 digits, then an inline comment
+snap=$(awk 'BEGIN { for (i = 1; i <= 64; i++) printf "%s%.17f", (i > 1 ? ", " : ""), i * 0.015 }')
+{ sed '/^snapshots_s/d' "$good"; echo "snapshots_s   =   $snap   ; 64 snapshots"; } > "$tmp/l64.ini"
+if run_expect 0 "" -- "$BPSIM" run "$tmp/l64.ini" -o "$tmp/l64" &&
+   [ "$(head -1 "$tmp/l64/snapshots.csv" | tr ',' '\n' | grep -c '^w_m_at_')" -eq 64 ]; then
+  ok "a 64-value snapshots_s line (${#snap} characters) with an inline comment: 64 snapshots"
+else bad "64-value list: exit $rc: $(head -c 200 "$tmp/err")"; fi
+# a long inline comment after a short key line
+pad=$(printf '%0600d' 0)
+sed "s/^t_end_s = 1\$/t_end_s = 0.5 ; $pad/" "$good" > "$tmp/ic.ini"
+if run_expect 0 "" -- "$BPSIM" run "$tmp/ic.ini" -o "$tmp/ic" &&
+   [ "$(wc -l < "$tmp/ic/history.csv")" -eq 7 ]; then
+  ok "a 600-character inline comment: accepted, the value (t_end_s = 0.5) read"
+else bad "long inline comment: exit $rc: $(head -c 200 "$tmp/err")"; fi
+# the inline-comment grammar is libinih's for long lines too: the same line, short and
+# made long by blanks (which carry no meaning), gives the same result, message included
+spaces=$(printf '%300s' '')
+for l in 't_end_s = 0.5 ; c' 't_end_s = 0.5;c' 't_end_s =;0.5' 't_end_s = ;0.5' \
+         't_end_s : 0.5' 't_end_s = 0.5 # c' 't_end_s ; = 0.5' 't_end_s = 0.5	;tab' \
+         't_end_s = 0.5 ; c = 2' '[solver] ; x' '[solver'; do
+  mkdir -p "$tmp/gs" "$tmp/gl"
+  printf '%s\n' "$l" > "$tmp/line"
+  awk -v L="$l" '/^t_end_s = 1$/ { print L; next } { print }' "$good" > "$tmp/gs/g.ini"
+  awk -v L="$l" -v P="$spaces" '/^t_end_s = 1$/ { if (L ~ /^\[/) { print L P } else {
+        i = match(L, /[=:;]/); print substr(L, 1, i - 1) P substr(L, i) }; next } { print }' \
+    "$good" > "$tmp/gl/g.ini"
+  (cd "$tmp/gs" && "$BPSIM" run g.ini -o o >out 2>err; echo $? > rc)
+  (cd "$tmp/gl" && "$BPSIM" run g.ini -o o >out 2>err; echo $? > rc)
+  if [ "$(awk '{ print length }' "$tmp/gl/g.ini" | sort -n | tail -1)" -gt 300 ] &&
+     cmp -s "$tmp/gs/rc" "$tmp/gl/rc" && cmp -s "$tmp/gs/err" "$tmp/gl/err"; then
+    ok "'$l': the same as a 300-character line (exit $(cat "$tmp/gs/rc"))"
+  else bad "'$l': short exit $(cat "$tmp/gs/rc") '$(head -c 120 "$tmp/gs/err")', long exit $(cat "$tmp/gl/rc") '$(head -c 120 "$tmp/gl/err")'"; fi
+  rm -rf "$tmp/gs" "$tmp/gl"
+done
+# CRLF line endings, with a long comment and a long list
+{ printf '; %0500d\n' 0; cat "$tmp/longlist.ini"; } | sed 's/$/\r/' > "$tmp/crlf.ini"
+if run_expect 0 "" -- "$BPSIM" run "$tmp/crlf.ini" -o "$tmp/crlf" &&
+   cmp -s "$tmp/crlf/history.csv" "$tmp/ll/history.csv" &&
+   cmp -s "$tmp/crlf/snapshots.csv" "$tmp/ll/snapshots.csv"; then
+  ok "CRLF line endings (long comment, long list): the same results as LF"
+else bad "CRLF: exit $rc: $(head -c 200 "$tmp/err")"; fi
+# a key line too long: refused, naming file:line, the key and the limit
+big=$(awk 'BEGIN { for (i = 1; i <= 2500; i++) printf "%s%.5f", (i > 1 ? ", " : ""), i * 0.0001 }')
+{ printf '; %0300d\n' 0; sed '/^snapshots_s/d' "$good"; echo "snapshots_s = $big"; } > "$tmp/toolong.ini"
+n_line=$(wc -l < "$tmp/toolong.ini")
+# N counts key=value without the blanks around '=' (and without comments)
+expect 2 "toolong.ini:$n_line: output.snapshots_s = 0.00010, 0.00020, 0.00030, 0.00040, 0.00...: line too long ($((12 + ${#big})) characters" \
+  "a $((14 + ${#big}))-character key line: refused with file:line, key, value and the limit" -- \
+  "$BPSIM" run "$tmp/toolong.ini" -o "$tmp/tl"
+grep -qF "characters; at most 16384)" "$tmp/err" && ok "the message gives the limit (16384)" ||
+  bad "too long: $(head -c 300 "$tmp/err")"
+no_outputs "$tmp/tl" && ok "the refused case wrote nothing" || bad "too long line left output"
+# line numbers of later errors after long lines (comment, list, inline comment)
+{ printf '; %05000d\n' 0; sed "s/^t_end_s = 1\$/t_end_s = 1 ; $pad/" "$tmp/longlist.ini"
+  printf '# %03000d\n[solver]\n' 0; echo "t_end_s = 2"; } > "$tmp/later.ini"
+n_line=$(wc -l < "$tmp/later.ini")
+first=$(grep -n '^t_end_s' "$tmp/later.ini" | head -1 | cut -d: -f1)
+expect 2 "later.ini:$n_line: solver.t_end_s = 2: key given twice (first at line $first)" \
+  "after long lines, a duplicate key names its line ($n_line) and the first ($first)" -- \
+  "$BPSIM" run "$tmp/later.ini" -o "$tmp/lat"
+{ printf '; %05000d\n' 0; cat "$tmp/longlist.ini"; echo "this is not ini"; } > "$tmp/later2.ini"
+n_line=$(wc -l < "$tmp/later2.ini")
+expect 2 "later2.ini:$n_line: malformed line" "after long lines, a malformed line is line $n_line" -- \
+  "$BPSIM" run "$tmp/later2.ini" -o "$tmp/lat"
+{ cat "$tmp/longlist.ini"; echo "snapshots_s = $snap"; } > "$tmp/dup.ini"
+n_line=$(wc -l < "$tmp/dup.ini")
+expect 2 "dup.ini:$n_line: output.snapshots_s = 0.01500000000000000, 0.03" \
+  "a long list given twice: refused at line $n_line" -- "$BPSIM" run "$tmp/dup.ini" -o "$tmp/lat"
+grep -qF "key given twice (first at line $((n_line - 1)))" "$tmp/err" && ok "... naming the first line" ||
+  bad "long duplicate: $(head -c 300 "$tmp/err")"
+{ sed '/^snapshots_s/d' "$good"; echo "snapshots_s = $snap, 0.99"; } > "$tmp/l65.ini"
+expect 2 "more than 64 values" "a 65-value list: refused (more than 64 values)" -- \
+  "$BPSIM" run "$tmp/l65.ini" -o "$tmp/lat"
 sed 's/^length_m = 5$/  length_m = 5/' "$good" > "$tmp/ws.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/ws.ini" -o "$tmp/ind"; st=$?
 if [ "$st" -ne 0 ] && grep -qi "indented\|leading white" "$tmp/err"; then st=0; fi

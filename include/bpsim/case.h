@@ -9,6 +9,9 @@
 
 #define BP_MAX_LIST 64   /* longest list value (snapshots, stations) */
 #define BP_MAX_SET 256   /* most --set overrides on one command line  */
+#define BP_MAX_LINE 16384 /* longest key = value line of a case file, comments and the
+                           * white space around key and value not counted (comment lines
+                           * may have any length) */
 
 typedef enum { BP_MODEL_LINEAR, BP_MODEL_CABLE, BP_MODEL_AXIAL, BP_MODEL_DELAYED,
                BP_MODEL_COUPLED } bp_model_type;
