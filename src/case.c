@@ -127,6 +127,14 @@ static const key_def keys[] = {
     {"model", "delayed_angle", K_ENUM, F(delayed_angle), 0, RANGE(0, 1), angle_names, "-",
      "delayed model: the angle in Fc = mp lc angle'^2 and dQ = dTc angle: theta = (yp - wL)/lc, "
      "the cable's own angle (default), or phi = yp/lc as printed in Eq. (30b)"},
+    {"model", "initial_angle_rad", K_DOUBLE, F(initial_angle_rad), 0, -M_PI, M_PI, 1, 1, 0,
+     NULL, "rad",
+     "coupled model: cable angle theta from the vertical at t = 0 (positive toward +x), "
+     "the mass moving with the pivot unless initial_rate_rad_s; an elastic cable starts "
+     "stretched for its quasi-static tension at that angle (docs/coupled-model.md). Other "
+     "models: 0 only"},
+    {"model", "initial_rate_rad_s", K_DOUBLE, F(initial_rate_rad_s), 0, RANGE(-1e3, 1e3), NULL,
+     "rad/s", "coupled model: theta' at t = 0, about the pivot. Other models: 0 only"},
     {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 2), method_names, "-",
      "bdf | adams | exact (closed form, linear model only)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
@@ -725,6 +733,22 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         if (!c->enabled) {
             set_err(err, file, line_of(p, "pendulum", "enabled"), "pendulum.enabled", "false",
                     "model.type %s needs the pendulum", bp_model_name(c->type));
+            return 2;
+        }
+    }
+    /* an initial swing: only the coupled model has the cable angle as a state; the
+     * linear and delayed models start from the hanging pendulum, the cable and axial
+     * models prescribe the swing */
+    for (int i = 0; i < 2; ++i) {
+        double val = i ? c->initial_rate_rad_s : c->initial_angle_rad;
+        const char *key = i ? "initial_rate_rad_s" : "initial_angle_rad";
+        if (c->type != BP_MODEL_COUPLED && val != 0.0) {
+            char full[64];
+            snprintf(full, sizeof full, "model.%s", key);
+            snprintf(v, sizeof v, "%g", val);
+            set_err(err, file, line_of(p, "model", key), full, v,
+                    "an initial swing needs model.type = coupled (the %s model starts with "
+                    "the pendulum hanging; allowed here: 0)", bp_model_name(c->type));
             return 2;
         }
     }

@@ -91,6 +91,8 @@ typedef struct {
     bp_model *lin;
     double *ylin, *rowlin;
     int lin_broken;
+    double *lin_a0, *lin_ad0;   /* the initial swing in the linear model's modes (or NULL) */
+    double zeta_lin;
     int comoving;
     double E_static;
     const char *cols[BASE_COLS + 2];
@@ -408,6 +410,36 @@ int bp_coupled_mass_state(bp_model *m, double t, const double *y, double *X_m, d
     return 0;
 }
 
+/* Radii rho_i of the chain nodes of a straight cable turning rigidly at angle theta, rate
+ * om about the pivot, each segment stretched for its quasi-static tension
+ * T_i = sum_{k >= i} m_k (g cos theta + rho_k om^2) (gravity's radial part and the
+ * centripetal force; negative: the segment is slack, shorter than L0).  A fixed point in
+ * rho, started from om = 0 (where it is exact at once).  Returns 0, or 1 when there is no
+ * such state (the centrifugal force outgrows the cable's stiffness). */
+static int swing_radii(const cpl_impl *C, double c, double om, double *rho)
+{
+    double w2 = om * om;
+    for (int it = 0; it < 5000; ++it) {
+        double Tc = 0.0, r = 0.0, change = 0.0;
+        for (int i = C->N - 1; i >= 0; --i) {      /* tensions from the current radii */
+            if (it)
+                Tc += C->mnode[i] * rho[i] * w2;
+            C->segT[i] = C->Wseg[i] * c + Tc;
+        }
+        for (int i = 0; i < C->N; ++i) {
+            r += C->L0 * (1.0 + C->segT[i] / C->EA);
+            if (!(r > 0.0) || !isfinite(r))
+                return 1;
+            if (it)
+                change = fmax(change, fabs(r - rho[i]));
+            rho[i] = r;
+        }
+        if (w2 == 0.0 || (it && change <= 1e-15 * C->lc))
+            return 0;
+    }
+    return 1;
+}
+
 int bp_coupled_set_swing(bp_model *m, double theta_rad, double theta_dot_rad_s)
 {
     if (!is_coupled(m))
@@ -425,19 +457,38 @@ int bp_coupled_set_swing(bp_model *m, double theta_rad, double theta_dot_rad_s)
         y[mo + 1] = theta_dot_rad_s;
         return 0;
     }
-    double s = sin(theta_rad), c = cos(theta_rad), rho = 0.0;
-    for (int i = 0; i < C->N; ++i) {
-        rho += C->L0 * (1.0 + C->Wseg[i] * c / C->EA);
+    double s = sin(theta_rad), c = cos(theta_rad);
+    double *rho = C->segF;              /* scratch (N <= 2N values), recomputed by the RHS */
+    if (swing_radii(C, c, theta_dot_rad_s, rho))
+        return 1;
+    for (int i = C->N - 1; i >= 0; --i) {
         int o = C->noff[i];
-        y[o] = rho * s;                                   /* x: absolute lateral      */
-        y[o + 1] = C->zt_s + rho * c - C->Zs[i];          /* z: from the static place */
-        y[o + 2] = vx0 + rho * theta_dot_rad_s * c;
-        y[o + 3] = -rho * theta_dot_rad_s * s;
+        double r = rho[i];
+        y[o] = r * s;                                     /* x: absolute lateral      */
+        y[o + 1] = C->zt_s + r * c - C->Zs[i];            /* z: from the static place */
+        y[o + 2] = vx0 + r * theta_dot_rad_s * c;
+        y[o + 3] = -r * theta_dot_rad_s * s;
     }
     return 0;
 }
 
 /* ------------------------------------------------------------------------------------ */
+
+/* The linear reference of an initial swing: its modes' free, damped response to the
+ * initial modal state lin_a0, lin_ad0, added to the base-driven closed form in ylin (the
+ * model is linear, and b_j = a_j + N~_j f moves with a_j). */
+static void add_free_swing(cpl_impl *C, double t)
+{
+    const bp_flexmodes *fm = C->lin->flex;
+    double z = C->zeta_lin;
+    for (int j = 0; j < fm->n; ++j) {
+        double w = fm->omega_rad_s[j], wd = w * sqrt(1.0 - z * z), a0 = C->lin_a0[j],
+               v0 = C->lin_ad0[j];
+        double e = exp(-z * w * t), cs = cos(wd * t), sn = sin(wd * t);
+        C->ylin[bp_q(&C->lin->layout, BP_BLK_FLEX, j)] += e * (a0 * cs + (v0 + z * w * a0) / wd * sn);
+        C->ylin[bp_v(&C->lin->layout, BP_BLK_FLEX, j)] += e * (v0 * cs - (w * w * a0 + z * w * v0) / wd * sn);
+    }
+}
 
 static int cpl_output(bp_model *m, double t, const double *y, double *row)
 {
@@ -465,6 +516,8 @@ static int cpl_output(bp_model *m, double t, const double *y, double *row)
             C->lin_broken = 1;
         }
         if (C->lin->exact_state && C->lin->exact_state(C->lin, t, C->ylin) == 0) {
+            if (C->lin_a0)
+                add_free_swing(C, t);
             C->lin->output(C->lin, t, C->ylin, C->rowlin);
             wl = C->rowlin[2];
             ql = C->rowlin[7];
@@ -515,7 +568,8 @@ static void cpl_destroy(bp_model *m)
     void *bufs[] = {C->nb, C->tip_over_N, C->Om, C->phiA, C->nbA, C->phiA_over_N, C->mnode,
                     C->Zs, C->noff, C->Wseg, C->segF, C->segK, C->segT, C->row_state,
                     C->col_state, C->dslot, C->cA, C->cAz, C->cwL, C->czt, C->cloc,
-                    C->ident_slot, C->links, C->work, C->ylin, C->rowlin};
+                    C->ident_slot, C->links, C->work, C->ylin, C->rowlin, C->lin_a0,
+                    C->lin_ad0};
     for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; ++i)
         free(bufs[i]);
     free(C);
@@ -810,6 +864,25 @@ int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen
             m->y0[C->noff[i] + 2] = fd0;
         }
     }
+    /* initial swing (model.initial_angle_rad, initial_rate_rad_s): bp_coupled_set_swing;
+     * dX0, dXd0 = what it changes in the mass's lateral position and velocity */
+    double dX0 = 0.0, dXd0 = 0.0;
+    int swing = c->initial_angle_rad != 0.0 || c->initial_rate_rad_s != 0.0;
+    if (swing) {
+        cpl_eval e0, e1;
+        evaluate(m, 0.0, m->y0, C->work, 0, &e0);
+        if (bp_coupled_set_swing(m, c->initial_angle_rad, c->initial_rate_rad_s)) {
+            snprintf(err, errlen, "model.initial_angle_rad = %g, model.initial_rate_rad_s = "
+                     "%g: the %s cable has no quasi-static stretched state there (its "
+                     "stiffness cable.EA_N cannot hold the centrifugal force, or the static "
+                     "stretch exceeds 100 %%)", c->initial_angle_rad, c->initial_rate_rad_s,
+                     C->cable == BP_CABLE_SPRING ? "spring" : "distributed");
+            return fail(m, 2);
+        }
+        evaluate(m, 0.0, m->y0, C->work, 0, &e1);
+        dX0 = e1.X - e0.X;
+        dXd0 = e1.Xd - e0.Xd;
+    }
     if (build_pattern(m, C))
         return fail(m, -1);
     m->ode = (bp_ode){.n = m->layout.n, .rhs = cpl_rhs, .jac = cpl_jac,
@@ -827,6 +900,21 @@ int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen
     C->rowlin = calloc((size_t)C->lin->ncols, sizeof(double));
     if (!C->ylin || !C->rowlin)
         return fail(m, -1);
+    /* the initial swing for the linear reference: the mass displaced by dX0 (moving at
+     * dXd0) relative to the undeformed beam, projected on the beam-pendulum modes with
+     * their mass orthogonality, a_j(0) = mp Y_j dX0 / N_jj */
+    const bp_flexmodes *lf = C->lin->flex;
+    if (swing && lf && lf->Y_m) {
+        C->lin_a0 = calloc((size_t)lf->n, sizeof(double));
+        C->lin_ad0 = calloc((size_t)lf->n, sizeof(double));
+        if (!C->lin_a0 || !C->lin_ad0)
+            return fail(m, -1);
+        for (int j = 0; j < lf->n; ++j) {
+            C->lin_a0[j] = C->mp * lf->Y_m[j] * dX0 / lf->Njj_kg[j];
+            C->lin_ad0[j] = C->mp * lf->Y_m[j] * dXd0 / lf->Njj_kg[j];
+        }
+        C->zeta_lin = c->damping_ratio;
+    }
     int nc = 0;
     for (; nc < BASE_COLS; ++nc)
         C->cols[nc] = base_cols[nc];

@@ -118,5 +118,36 @@ expect 0 "" "modes sweep" -- "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 
 [ "$(wc -l < "$tmp/sw/modes_sweep.csv")" -eq 9 ] && ok "8 sweep rows" || bad "sweep rows"
 expect 2 "expected A:B:N" "bad --kappa-o" -- "$BPSIM" modes --kappa-o 1:2 --mu-r 5
 
+# the initial swing of the coupled model: case keys, refused by the other models
+printf '[cable]\nEA_N = 44.5\ndensity_kg_m3 = 1100\n[model]\ntype = coupled\ninitial_angle_rad = 0.5\n' > "$tmp/cpl.ini"
+sed 's/^amplitude_m = 0.01/amplitude_m = 0/' "$good" > "$tmp/c0.ini"
+cat "$tmp/c0.ini" "$tmp/cpl.ini" > "$tmp/swing.ini"
+expect 0 "" "coupled model from model.initial_angle_rad = 0.5" -- "$BPSIM" run "$tmp/swing.ini" -o "$tmp/sw0"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "theta_rad") c = i }
+         NR == 2 { exit !(c && $c == 0.5) }' "$tmp/sw0/history.csv" &&
+  ok "history.csv: theta_rad(0) = 0.5" || bad "theta_rad(0): $(head -2 "$tmp/sw0/history.csv")"
+line=$(grep -n '^initial_angle_rad' "$tmp/swing.ini" | cut -d: -f1)
+expect 2 "swing.ini:$line: model.initial_angle_rad = 0.5: an initial swing needs model.type = coupled (the linear model" \
+  "initial angle with model.type = linear" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=linear -o "$tmp/o"
+expect 2 "model.initial_rate_rad_s = 0.1: an initial swing needs model.type = coupled (the delayed model" \
+  "initial rate with model.type = delayed" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=delayed \
+  --set model.initial_angle_rad=0 --set model.initial_rate_rad_s=0.1 -o "$tmp/o"
+expect 2 "model.initial_angle_rad = 3.2: out of range (allowed: (-3.14159, 3.14159) rad)" \
+  "initial angle beyond pi" -- "$BPSIM" run "$tmp/swing.ini" --set model.initial_angle_rad=3.2 -o "$tmp/o"
+expect 0 "" "model.initial_angle_rad = 0 with model.type = linear" -- \
+  "$BPSIM" run "$tmp/swing.ini" --set model.type=linear --set model.initial_angle_rad=0 -o "$tmp/sw1"
+
+# the README's case-file key table is exactly what `bpsim keys --markdown` prints
+readme=$(cd "$(dirname "$0")/.." && pwd)/README.md
+if [ -f "$readme" ]; then
+  "$BPSIM" keys --markdown > "$tmp/keys.md"
+  awk '/^\| key \| meaning \| unit \| default \| allowed \|$/ { on = 1 } on && !/^\|/ { exit } on' \
+    "$readme" > "$tmp/readme-keys.md"
+  cmp -s "$tmp/keys.md" "$tmp/readme-keys.md" && ok "README key table = bpsim keys --markdown" ||
+    bad "README key table differs from bpsim keys --markdown: $(diff "$tmp/keys.md" "$tmp/readme-keys.md" | head -5)"
+else
+  bad "README.md not found next to tests/"
+fi
+
 echo "cli: $n checks, $fail failed"
 [ "$fail" -eq 0 ]

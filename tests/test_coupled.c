@@ -21,6 +21,12 @@
  * 5. The distributed cable converges as segments are added (error ratio for N -> 2N) and
  *    tends to the spring cable as its density tends to 0.
  * 6. BDF + dense, BDF + KLU and Adams agree on a short window.
+ * 7. The case keys model.initial_angle_rad / initial_rate_rad_s: the same initial state as
+ *    bp_coupled_set_swing; from theta0 = 0.5 rad with the base at rest the period is the
+ *    exact pendulum's 4 K(sin(theta0/2))/omega_o (K by the AGM, here) and energy is
+ *    conserved; an elastic cable starts at its quasi-static tension mp (g cos theta0 +
+ *    rho theta0'^2); a small swing matches the linear model started from the same swing
+ *    (the dwL column); other model types refuse a nonzero value.
  * Also the Fig. 8 run time (a_b = 0.1 m, 10 modes, spring, 20 s, rtol 1e-8). */
 #include <math.h>
 #include <stdio.h>
@@ -631,6 +637,173 @@ static void test_solvers(void)
     }
 }
 
+/* ---- 7. initial swing from the case keys ------------------------------------------- */
+
+/* the paper case as coupled, base at rest, with the initial swing given as case keys
+ * (through the key table, as a case file or --set gives them) */
+static bp_case swing_case(bp_cable_model cm, const char *angle, const char *rate)
+{
+    bp_case c = paper_case(0.0, cm);
+    char a[96];
+    bp_case_error e;
+    snprintf(a, sizeof a, "model.initial_angle_rad=%s", angle);
+    if (bp_case_set(&c, a, &e))
+        printf("set: %s\n", e.message);
+    snprintf(a, sizeof a, "model.initial_rate_rad_s=%s", rate);
+    if (bp_case_set(&c, a, &e))
+        printf("set: %s\n", e.message);
+    return c;
+}
+
+static void test_initial_swing(void)
+{
+    double wo = sqrt(9.81 / 5.0), th0 = 0.5;
+    double T_exact = 4.0 * ellip_K(sin(0.5 * th0)) / wo;
+    /* (a) the keys give bp_coupled_set_swing's initial state, bit for bit */
+    struct { const char *name; bp_cable_model cm; int segs; } v[] = {
+        {"rigid", BP_CABLE_RIGID, 1}, {"spring", BP_CABLE_SPRING, 1},
+        {"distributed N=6", BP_CABLE_DISTRIBUTED, 6}};
+    for (int i = 0; i < 3; ++i) {
+        bp_case c = swing_case(v[i].cm, "0.5", "0.2"), c0 = paper_case(0.0, v[i].cm);
+        c.segments = c0.segments = v[i].segs;
+        bp_model *m = create(&c), *m0 = create(&c0);
+        char what[128];
+        snprintf(what, sizeof what, "%s: initial swing keys = bp_coupled_set_swing(0.5, 0.2)",
+                 v[i].name);
+        int same = m && m0 && bp_coupled_set_swing(m0, 0.5, 0.2) == 0 &&
+                   !memcmp(m->y0, m0->y0, (size_t)m->layout.n * sizeof(double));
+        CHECK(what, same);
+        if (m) {
+            double row[32];
+            m->output(m, 0.0, m->y0, row);
+            snprintf(what, sizeof what, "%s: theta_rad(0) = model.initial_angle_rad", v[i].name);
+            CHECK_ABS(what, row[m->ncols - 1], 0.5, 1e-12);
+        }
+        bp_model_free(m);
+        bp_model_free(m0);
+    }
+    /* (b) theta0 = 0.5 rad, base at rest, heavy stiff beam (as test 4a): exact period */
+    struct { const char *name; bp_cable_model cm; double EA; } u[] = {
+        {"rigid", BP_CABLE_RIGID, 44.5}, {"stiff spring (EA 1e6 N)", BP_CABLE_SPRING, 1e6}};
+    for (int i = 0; i < 2; ++i) {
+        bp_case c = swing_case(u[i].cm, "0.5", "0");
+        c.mass_per_length_kg_m *= 1e4;
+        c.EI_Nm2 *= 1e6;
+        c.EA_N = u[i].EA;
+        c.t_end_s = 20.0;
+        c.rtol = 1e-10;
+        bp_model *m = create(&c);
+        if (!m) { CHECK(u[i].name, 0); continue; }
+        energy_watch w = {0};
+        int rc = simulate(&c, m, 1e-3, watch_energy, &w, NULL);
+        bp_model_free(m);
+        double period = w.n_up >= 2 ? (w.up[w.n_up - 1] - w.up[0]) / (w.n_up - 1) : NAN;
+        char what[128];
+        printf("  initial_angle_rad = 0.5, %s: period %.8f s, exact 4K(sin 0.25)/omega_o "
+               "%.8f s (small-angle %.6f s), max theta %.6f, energy drift %.2e rtol\n",
+               u[i].name, period, T_exact, 2.0 * M_PI / wo, w.th_max,
+               w.drift / w.Edyn / c.rtol);
+        snprintf(what, sizeof what, "theta0 = 0.5 rad, %s: period = exact pendulum's (rel)",
+                 u[i].name);
+        CHECK_REL(what, rc ? NAN : period, T_exact, 1e-6);
+        snprintf(what, sizeof what, "theta0 = 0.5 rad, %s: max |theta| = theta0", u[i].name);
+        CHECK_ABS(what, w.th_max, th0, 1e-4);
+        snprintf(what, sizeof what, "theta0 = 0.5 rad, %s: energy drift / rtol", u[i].name);
+        CHECK_ABS(what, w.drift / w.Edyn / c.rtol, 0.0, 100.0);
+    }
+    /* (c) the paper's beam, 10 s from theta0 = 0.5 rad, theta0' = 0.3 rad/s: energy */
+    for (int i = 0; i < 3; ++i) {
+        bp_case c = swing_case(v[i].cm, "0.5", "0.3");
+        c.segments = v[i].segs == 6 ? 8 : v[i].segs;
+        c.t_end_s = 10.0;
+        c.rtol = 1e-9;
+        bp_model *m = create(&c);
+        if (!m) { CHECK(v[i].name, 0); continue; }
+        energy_watch w = {0};
+        int rc = simulate(&c, m, 0.01, watch_energy, &w, NULL);
+        bp_model_free(m);
+        char what[128];
+        printf("  paper beam, theta0 = 0.5 rad, 0.3 rad/s, %s: E - E_static %.4g J, drift "
+               "%.2e rtol\n", v[i].name, w.Edyn, w.drift / w.Edyn / c.rtol);
+        snprintf(what, sizeof what, "paper beam, initial swing, %s: energy drift / rtol",
+                 v[i].name);
+        CHECK_ABS(what, rc ? NAN : w.drift / w.Edyn / c.rtol, 0.0, 100.0);
+    }
+    /* (d) an elastic cable starts at its quasi-static tension, centripetal part included:
+     * T = mp (g cos theta0 + rho theta0'^2), rho = l0 (1 + T/EA) the stretched length */
+    {
+        bp_case c = swing_case(BP_CABLE_SPRING, "0.3", "0.8");
+        bp_model *m = create(&c);
+        if (m) {
+            double X, Z, T;
+            bp_coupled_mass_state(m, 0.0, m->y0, &X, &Z, NULL, NULL, &T);
+            double rho = hypot(X, Z), l0 = 5.0 * 44.5 / (44.5 + 0.07 * 9.81);
+            CHECK_REL("spring, theta0' = 0.8 rad/s: T(0) = mp (g cos theta0 + rho theta0'^2)",
+                      T, 0.07 * (9.81 * cos(0.3) + rho * 0.64), 1e-12);
+            CHECK_REL("spring: rho(0) = l0 (1 + T(0)/EA)", rho, l0 * (1.0 + T / 44.5), 1e-12);
+            CHECK_ABS("spring: theta(0) (rad)", atan2(X, Z), 0.3, 1e-12);
+        } else {
+            CHECK("spring model with an initial rate", 0);
+        }
+        bp_model_free(m);
+        bp_case f = swing_case(BP_CABLE_SPRING, "0.3", "20");   /* beyond sqrt(EA/(mp l0)) */
+        char err[512];
+        m = NULL;
+        CHECK("spring, theta0' = 20 rad/s (> sqrt(EA/(mp l0)) = 11.3): refused",
+              bp_test_validate(&f) == 0 && bp_coupled_create(&f, &m, err, sizeof err) == 2);
+        printf("       (%s)\n", err);
+        bp_model_free(m);
+    }
+    /* (e) a small swing (1e-3 rad, base at rest) against the linear model started from the
+     * same swing (the dwL column: the free response of its modes), paper beam, 10 s */
+    {
+        double e[2];
+        int modes[2] = {10, 20};
+        for (int k = 0; k < 2; ++k) {
+            bp_case c = swing_case(BP_CABLE_RIGID, "1e-3", "0");
+            c.flex_modes = modes[k];
+            c.t_end_s = 10.0;
+            c.rtol = 1e-10;
+            c.atol = 1e-14;
+            bp_model *m = create(&c);
+            bp_run_result r;
+            if (!m || run(&c, m, &r)) {
+                CHECK("small swing run", 0);
+                bp_model_free(m);
+                return;
+            }
+            double sw;
+            max_diff(&r.history, 2, &r.history, 2, &sw);
+            double dmax;
+            max_diff(&r.history, 11, &r.history, 11, &dmax);
+            e[k] = dmax / sw;
+            printf("  small swing (1e-3 rad), %d modes: max |dwL| %.3e m = %.2e of max |wL| "
+                   "(%.3e m)\n", modes[k], dmax, e[k], sw);
+            bp_run_result_free(&r);
+            bp_model_free(m);
+        }
+        /* without the swing in the reference dwL would be wL itself (ratio ~1); with it
+         * what is left is modal truncation (measured 2.3e-5, 2.3e-6) and O(theta0^2) */
+        CHECK_ABS("small swing, 10 modes: |wL - wL_linear| / max |wL|", e[0], 0.0, 1e-4);
+        CHECK_ABS("small swing, 20 modes: |wL - wL_linear| / max |wL|", e[1], 0.0, 1e-4);
+        CHECK("small swing: 20 modes >= 4x closer than 10 (truncation)", 4.0 * e[1] < e[0]);
+    }
+    /* (f) the other models refuse a nonzero initial swing */
+    bp_model_type other[] = {BP_MODEL_LINEAR, BP_MODEL_DELAYED, BP_MODEL_CABLE, BP_MODEL_AXIAL};
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 2; ++k) {
+            bp_case c = swing_case(BP_CABLE_SPRING, k ? "0" : "0.5", k ? "0.1" : "0");
+            c.type = other[i];
+            bp_case_error e;
+            int rc = bp_case_validate(&c, 0, &e);
+            char what[160];
+            snprintf(what, sizeof what, "model.type = %s: nonzero %s refused (exit 2)",
+                     bp_model_name(other[i]), k ? "initial_rate_rad_s" : "initial_angle_rad");
+            CHECK(what, rc == 2 && strstr(e.key, k ? "initial_rate_rad_s" : "initial_angle_rad") &&
+                            strstr(e.message, "model.type = coupled"));
+        }
+}
+
 /* ---- interface ------------------------------------------------------------------------ */
 
 static void test_interface(void)
@@ -724,6 +897,7 @@ int main(void)
     test_slack();
     test_distributed();
     test_solvers();
+    test_initial_swing();
     test_performance();
     return bp_check_end();
 }

@@ -47,6 +47,8 @@ typedef struct {
     int flex_modes, paper_nb, axial_on;
     double swing_amplitude_rad, delay_s;
     bp_delayed_angle delayed_angle;
+    double initial_angle_rad;        /* coupled: cable angle from the vertical at t = 0 */
+    double initial_rate_rad_s;       /* coupled: its rate at t = 0                       */
     /* [solver] */
     bp_method method;
     bp_linsolver linear_solver;

@@ -40,9 +40,14 @@ int bp_coupled_energy_of(const bp_model *m, double t, const double *y, bp_couple
 
 /* Replace the cable/mass part of the initial state m->y0 by a straight cable at angle
  * theta_rad from the vertical turning at theta_dot_rad_s about the static pivot (plus the
- * base velocity f'(0) for the comoving start).  Elastic segments are stretched for the
- * tension g W cos(theta) of the rotated static chain: for cos(theta) < 0 they start slack.
- * Returns 0, or -1 if m is not coupled. */
+ * base velocity f'(0) for the comoving start).  Elastic segments are stretched for their
+ * quasi-static tension T_i = sum_{k >= i} m_k (g cos(theta) + rho_k theta_dot^2) (rho_k:
+ * the node's distance from the pivot), so that nothing but the swing starts moving: at
+ * theta_dot = 0 the tension g W cos(theta) of the rotated static chain, and for
+ * cos(theta) < 0 the segments start slack.  bp_coupled_create applies the case keys
+ * model.initial_angle_rad / initial_rate_rad_s through this function.  Returns 0, 1 when
+ * an elastic cable has no such state (the centrifugal force outgrows EA, or the static
+ * stretch exceeds 100 %; y0 is then unchanged), or -1 if m is not coupled. */
 int bp_coupled_set_swing(bp_model *m, double theta_rad, double theta_dot_rad_s);
 
 /* Absolute position (X lateral, Z downward from the undeformed tip) and velocity of the
