@@ -421,6 +421,9 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
     int cap = dense ? 150 : 1000;
     if (c.cable_modes > cap) { snprintf(v, sizeof v, "%d", cap); bp_fuzz_apply(&c, "cable.modes", v); }
     if (c.axial_modes > cap) { snprintf(v, sizeof v, "%d", cap); bp_fuzz_apply(&c, "axial.modes", v); }
+    /* a distributed cable has ~4 states per segment: a dense matrix of 2254 segments is
+     * 650 MB and one factorisation minutes (found by the fuzzer) */
+    if (dense && c.segments > cap / 4) { snprintf(v, sizeof v, "%d", cap / 4); bp_fuzz_apply(&c, "cable.segments", v); }
     int states = 2 * (c.type == BP_MODEL_CABLE ? c.cable_modes
                       : c.type == BP_MODEL_AXIAL ? c.axial_modes : c.flex_modes);
     if (states > 400 && c.max_steps > 300)
