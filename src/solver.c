@@ -33,6 +33,7 @@ struct bp_solver {
     double *slot_vals;
     int nslots_alloc;              /* size of slot_vals                                 */
     int use_klu, adams;
+    bp_linsolver ls_requested;     /* linear_solver asked for (auto resolved into use_klu) */
     /* the Jacobian pattern this solver was built for (BDF), to recognise a problem it
      * can be recycled for (bp_solver_acquire) */
     int pat_n, pat_nnz;
@@ -136,16 +137,14 @@ static int jac_adapter(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *u
     return 0;
 }
 
-int bp_solver_auto_klu(int n, long nnz)
+int bp_solver_auto_klu(const bp_jacpattern *p)
 {
-    if (n <= BP_AUTO_DENSE_MAX)
-        return 0;
-    return (double)nnz <= BP_AUTO_DENSE_FILL * (double)n * (double)n;
+    return p->n > BP_AUTO_DENSE_MAX;     /* the density does not change it: solver.h */
 }
 
 static int resolve_klu(bp_linsolver ls, const bp_jacpattern *p)
 {
-    return ls == BP_LS_KLU || (ls == BP_LS_AUTO && bp_solver_auto_klu(p->n, p->nnz));
+    return ls == BP_LS_KLU || (ls == BP_LS_AUTO && bp_solver_auto_klu(p));
 }
 
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c)
@@ -212,6 +211,7 @@ int bp_solver_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
     } else {
         const bp_jacpattern *p = ode->pattern;
         s->use_klu = resolve_klu(o->linear_solver, p);
+        s->ls_requested = o->linear_solver;
         s->slot_vals = calloc((size_t)(p->nslots > 0 ? p->nslots : 1), sizeof(double));
         if ((rc = check_ptr(s->slot_vals, "calloc", err, errlen)))
             goto fail;
@@ -390,11 +390,13 @@ static int compatible(const bp_solver *s, const bp_ode *ode, const bp_solver_opt
     if (adams)
         return 1;
     const bp_jacpattern *p = ode->pattern;
-    if (!ode->jac || !p || s->use_klu != resolve_klu(o->linear_solver, p))
+    if (!ode->jac || !p || p->n != s->pat_n || p->nnz != s->pat_nnz ||
+        memcmp(p->colptr, s->pat_colptr, (size_t)(p->n + 1) * sizeof(long)) ||
+        memcmp(p->rowind, s->pat_rowind, (size_t)p->nnz * sizeof(long)))
         return 0;
-    return p->n == s->pat_n && p->nnz == s->pat_nnz &&
-           !memcmp(p->colptr, s->pat_colptr, (size_t)(p->n + 1) * sizeof(long)) &&
-           !memcmp(p->rowind, s->pat_rowind, (size_t)p->nnz * sizeof(long));
+    /* the same pattern and request resolve alike (no second symbolic analysis) */
+    return o->linear_solver == s->ls_requested ||
+           s->use_klu == resolve_klu(o->linear_solver, p);
 }
 
 /* Put a compatible solver in the state bp_solver_create leaves a new one in, for the new
