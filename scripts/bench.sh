@@ -3,13 +3,23 @@
 # (the floor), installs Debian's python3-scipy when it is missing (the SciPy peers of
 # scripts/peer/), then runs every measurement of scripts/peer/bench.py: ratios measured in
 # this one run, best of >= 3 interleaved repetitions.  Writes out/bench/bench.md (and prints
-# it).  About 6-10 minutes on 2 cores; not part of `make check`.
+# it), then the sweep-throughput and dense/KLU-density sections of
+# scripts/bench_throughput.py (appended to bench.md; also in sweep.md, crossover.md).
+# About 10-14 minutes on 2 cores; not part of `make check`.
 #
 #   sh scripts/bench.sh [--quick] [--reps N]
-# Environment: BUILD (default build), CC (gcc), BENCH_OUT (out/bench), and the BENCH_*
-# knobs of scripts/peer/bench.py (BENCH_FIG8_T_END, BENCH_SWEEP_POINTS,
-# BENCH_SWEEP_CVODE_POINTS, BENCH_SCIPY_RUN_MAX_S).
+#   sh scripts/bench.sh --sweep [--reps N]       only the sweep throughput (about 3 min)
+#   sh scripts/bench.sh --crossover [--reps N]   only dense vs KLU against density (~2 min)
+# Environment: BUILD (default build), CC (gcc), BENCH_OUT (out/bench), the BENCH_* knobs
+# of scripts/peer/bench.py (BENCH_FIG8_T_END, BENCH_SWEEP_POINTS, BENCH_SWEEP_CVODE_POINTS,
+# BENCH_SCIPY_RUN_MAX_S) and of scripts/bench_throughput.py (BENCH_SWEEP_POINTS,
+# BENCH_SWEEP_CVODE_POINTS, BENCH_SWEEP_CVODE_REPS, BENCH_CROSSOVER_REAL).
 set -eu
+ONLY=
+case "${1:-}" in
+    --sweep) ONLY=sweep; shift ;;
+    --crossover) ONLY=crossover; shift ;;
+esac
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 CC=${CC:-gcc}
@@ -44,6 +54,11 @@ for src in tests/bench/*.c; do
     fi
 done
 
+if [ -n "$ONLY" ]; then
+    exec "$PY" scripts/bench_throughput.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" \
+        --out "$OUT" --section "$ONLY" "$@"
+fi
+
 if ! dpkg-query -W -f='${Status}' python3-scipy 2>/dev/null | grep -q 'ok installed'; then
     echo "bench: installing python3-scipy (the SciPy peers)"
     if ! DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-scipy; then
@@ -51,4 +66,15 @@ if ! dpkg-query -W -f='${Status}' python3-scipy 2>/dev/null | grep -q 'ok instal
     fi
 fi
 
-exec "$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
+# bench.py takes --quick / --reps; the throughput sections only --reps
+"$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
+REPS=
+while [ $# -gt 0 ]; do
+    case "$1" in --reps) REPS="--reps $2"; shift ;; esac
+    shift
+done
+# shellcheck disable=SC2086
+"$PY" scripts/bench_throughput.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" \
+    --out "$OUT" --section all $REPS
+{ echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; } >> "$OUT/bench.md"
+echo "bench: appended the throughput sections to $OUT/bench.md"
