@@ -193,9 +193,10 @@ def sec_crossover(args):
          f"{args.reps}; dense/KLU = time ratio (> 1: KLU faster).  random: unsymmetric random "
          "pattern (fills in almost completely in LU: KLU's worst case); modal: oscillators "
          "whose accelerations couple to the first k oscillators (the delayed model's "
-         "structure at delay 0).  `fill` = KLU's estimate of its factors' entries / n^2.\n",
-         "| family | n | dense/KLU at the sparsest pattern | at 50 % density | at 100 % density | "
-         "lowest dense/KLU (density) |", "|---|---|---|---|---|---|"]
+         "structure at delay 0; at most ~55 % dense).  crossover.csv also has KLU's estimate of "
+         "its factors' entries / n^2 (fill_est).\n",
+         "| family | n | dense/KLU at the sparsest pattern | near 50 % density | at the densest "
+         "(density) | lowest dense/KLU (density) |", "|---|---|---|---|---|---|"]
     for fam in ("random", "modal"):
         for n in sorted({int(r["n"]) for r in rows if r["family"] == fam}):
             rs = [r for r in rows if r["family"] == fam and int(r["n"]) == n]
