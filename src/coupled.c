@@ -691,6 +691,14 @@ static int fail(bp_model *m, int rc)
 
 int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
+    return bp_coupled_create_cached(c, NULL, out, err, errlen);
+}
+
+/* With a sweep worker's mode cache (modecache.h): the cantilever set is a shared
+ * reference, dropped by the model's usual free call. */
+int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **out, char *err,
+                             size_t errlen)
+{
     *out = NULL;
     if (!c->enabled) {
         snprintf(err, errlen, "model.type = coupled needs the pendulum (pendulum.enabled = "
@@ -738,7 +746,7 @@ int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen
                          .mass_per_length_kg_m = c->mass_per_length_kg_m,
                          .mass_kg = c->mass_kg, .cable_length_m = c->cable_length_m,
                          .g_m_s2 = c->g_m_s2, .pendulum = 0};
-    if (bp_flexmodes_create(&fp, C->n, &C->modes)) {
+    if (bp_modecache_flex(cache, &fp, C->n, &C->modes)) {
         snprintf(err, errlen, "could not compute %d cantilever modes for this case", C->n);
         return fail(m, 2);
     }

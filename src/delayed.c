@@ -285,6 +285,14 @@ static int zero_history(double t_s, double *z, double *zdot, void *user)
 
 int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
 {
+    return bp_delayed_create_cached(c, NULL, out, err, errlen);
+}
+
+/* Sweep workers pass their mode cache (modecache.h): the sets are shared references,
+ * dropped by delayed_destroy's usual free calls. */
+int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                             size_t errlen)
+{
     *out = NULL;
     bp_model *m = calloc(1, sizeof *m);
     delayed_impl *D = calloc(1, sizeof *D);
@@ -307,7 +315,7 @@ int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen
                          c->cable_length_m, c->g_m_s2, 1};
     bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
                           c->mass_kg, c->paper_projection};
-    if (bp_flexmodes_create(&fp, nf, &D->flex) || bp_cablemodes_create(&cp, nc, &D->cable)) {
+    if (bp_modecache_flex(mc, &fp, nf, &D->flex) || bp_modecache_cable(mc, &cp, nc, &D->cable)) {
         snprintf(err, errlen, "could not compute the flexural or cable modes of this case");
         bp_model_free(m);
         return 2;
@@ -316,7 +324,7 @@ int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen
         bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
                               c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
                               c->cable_length_m, c->mass_kg, c->paper_projection};
-        if (bp_axialmodes_create(&ap, na, &D->axial)) {
+        if (bp_modecache_axial(mc, &ap, na, &D->axial)) {
             snprintf(err, errlen, "could not compute the extensional modes of this case");
             bp_model_free(m);
             return 2;

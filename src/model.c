@@ -23,9 +23,9 @@ int bp_model_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, c
     case BP_MODEL_AXIAL:
         return bp_axial_create_cached(c, mc, out, err, errlen);
     case BP_MODEL_DELAYED:
-        return bp_delayed_create(c, out, err, errlen);
+        return bp_delayed_create_cached(c, mc, out, err, errlen);
     case BP_MODEL_COUPLED:
-        return bp_coupled_create(c, out, err, errlen);
+        return bp_coupled_create_cached(c, mc, out, err, errlen);
     default:
         snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
                  "(available: linear, cable, axial, delayed, coupled)", bp_model_name(c->type));

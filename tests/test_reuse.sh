@@ -15,7 +15,7 @@ ok()  { n=$((n+1)); echo "  ok   $1"; }
 bad() { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
 check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
 strip() { sed 's/,[^,]*$//' "$1"; }
-same() { strip "$1" > "$tmp/a.cmp"; strip "$2" > "$tmp/b.cmp"; cmp -s "$tmp/a.cmp" "$tmp/b.cmp"; }
+same() { [ -s "$1" ] && [ -s "$2" ] && strip "$1" > "$tmp/a.cmp" && strip "$2" > "$tmp/b.cmp" && cmp -s "$tmp/a.cmp" "$tmp/b.cmp"; }
 # sum of a counter ("hits", "reused", ...) over the workers' BPSIM_SWEEP_STATS lines
 count() { tr ',;' '  ' < "$1" | awk -v w="$2" '/modes cache/ { for (i = 2; i <= NF; ++i) if ($i == w) s += $(i - 1) } END { print s + 0 }'; }
 
@@ -24,9 +24,9 @@ run() {
   label=$1 j=$2 reuse=$3; shift 3
   d="$tmp/$label-j$j-$reuse"
   if [ "$reuse" = on ]; then
-    BPSIM_SWEEP_STATS=1 "$BPSIM" sweep cases/stiffness-sweep.ini "$@" -j "$j" -o "$d" --no-progress 2> "$d.err"
+    BPSIM_SWEEP_STATS=1 "$BPSIM" sweep "${CASE:-cases/stiffness-sweep.ini}" "$@" -j "$j" -o "$d" --no-progress 2> "$d.err"
   else
-    BPSIM_SWEEP_STATS=1 BPSIM_SWEEP_REUSE=0 "$BPSIM" sweep cases/stiffness-sweep.ini "$@" -j "$j" -o "$d" --no-progress 2> "$d.err"
+    BPSIM_SWEEP_STATS=1 BPSIM_SWEEP_REUSE=0 "$BPSIM" sweep "${CASE:-cases/stiffness-sweep.ini}" "$@" -j "$j" -o "$d" --no-progress 2> "$d.err"
   fi
 }
 
@@ -55,6 +55,17 @@ u=$(count "$tmp/kap-j1-on.err" reused); c=$(count "$tmp/kap-j1-on.err" created)
 [ "$u" = 11 ] && [ "$c" = 1 ]; check $? "-j 1: 11 solvers recycled, 1 built (got $u, $c)"
 u=$(count "$tmp/kap-j2-on.err" reused); c=$(count "$tmp/kap-j2-on.err" created)
 [ "$((u + c))" = 12 ] && [ "$c" -le 2 ]; check $? "-j 2: one solver per worker (got $u recycled, $c built)"
+
+echo "3. the delayed and coupled models share the cache (base.amplitude_m, 3 points each)"
+for t in delayed coupled; do for r in on off; do
+  if [ $t = delayed ]; then CASE=cases/coupling-fig8.ini; else CASE=cases/coupled-fig8.ini; fi
+  CASE=$CASE run "$t" 1 "$r" --vary base.amplitude_m=0.01,0.02,0.04 \
+    --set solver.t_end_s=0.5 --set output.snapshots_s= || bad "$t reuse $r: exit $?"
+done
+same "$tmp/$t-j1-on/sweep.csv" "$tmp/$t-j1-off/sweep.csv"; check $? "$t: rows identical with and without reuse"
+h=$(count "$tmp/$t-j1-on.err" hits); m=$(count "$tmp/$t-j1-on.err" misses)
+[ "$h" -ge 2 ] && [ "$h" -gt "$m" ]; check $? "$t: mode-cache hits after the first point (got $h hits, $m misses)"
+done
 
 echo "test_reuse: $n checks, $fail failed"
 [ "$fail" = 0 ]

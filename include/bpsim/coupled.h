@@ -20,6 +20,9 @@
 /* Build the coupled model of case c (c->type is not looked at).  Returns 0, 2 for a case
  * that cannot be built (message in err), or -1 for no memory. */
 int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+/* The same, taking its cantilever modes from a sweep worker's cache (modecache.h). */
+int bp_coupled_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                             size_t errlen);
 
 /* Mechanical energy of a state (docs/coupled-model.md (14)), J.  Gravity potential is
  * -m g Z with Z measured downward from the undeformed beam tip.  Conserved by the ODE when

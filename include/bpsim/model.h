@@ -74,5 +74,7 @@ int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, c
                            size_t errlen);
 /* The paper's delayed cable coupling (delayed.c). */
 int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
+                             size_t errlen);
 
 #endif
