@@ -3,8 +3,8 @@
 # (the floor), installs Debian's python3-scipy when it is missing (the SciPy peers of
 # scripts/peer/), then runs every measurement of scripts/peer/bench.py: ratios measured in
 # this one run, best of >= 3 interleaved repetitions.  Writes out/bench/bench.md (and prints
-# it), then the sweep-throughput and dense/KLU-density sections of
-# scripts/bench_throughput.py (appended to bench.md; also in sweep.md, crossover.md).
+# it); the sweep-throughput and dense/KLU-density sections of scripts/bench_throughput.py
+# run first (appended to bench.md; also in sweep.md, crossover.md).
 # About 10-14 minutes on 2 cores; not part of `make check`.
 #
 #   sh scripts/bench.sh [--quick] [--reps N]
@@ -66,15 +66,17 @@ if ! dpkg-query -W -f='${Status}' python3-scipy 2>/dev/null | grep -q 'ok instal
     fi
 fi
 
+# the throughput sections first: bench.py's target table reads their sweep.json.
 # bench.py takes --quick / --reps; the throughput sections only --reps
-"$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
 REPS=
-while [ $# -gt 0 ]; do
-    case "$1" in --reps) REPS="--reps $2"; shift ;; esac
-    shift
+prev=
+for a in "$@"; do
+    case "$prev${prev:+ }$a" in "--reps "*) REPS="--reps $a" ;; esac
+    prev=$a
 done
 # shellcheck disable=SC2086
 "$PY" scripts/bench_throughput.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" \
     --out "$OUT" --section all $REPS
+"$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
 { echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; } >> "$OUT/bench.md"
 echo "bench: appended the throughput sections to $OUT/bench.md"

@@ -15,13 +15,13 @@ Sections (issue 6 §4, issue 4 §5, issue 5 §3):
      dense/KLU crossover (cable and linear models, and the Fig. 8 cases at their size);
   5  what the cable/axial mode count costs: steps and time against cable.modes (cable
      model, delayed Fig. 8) and axial.modes (axial model);
-  6  sweep throughput with -j 1 and -j 2 (exact closed form and CVODE).
+  6  sweep throughput: measured by scripts/bench_throughput.py, which bench.sh runs first
+     (its sweep.json feeds the target table here).
 
     /usr/bin/python3 scripts/peer/bench.py --bpsim build/bpsim --floors build/bench \
         --out out/bench [--reps 3] [--quick]
 Environment: BENCH_REPS, BENCH_FIG8_T_END (window of the SciPy Fig. 8 comparisons, s;
-default 5), BENCH_SWEEP_POINTS (exact sweep, default 1000), BENCH_SWEEP_CVODE_POINTS
-(default 20), BENCH_SCIPY_RUN_MAX_S (give up a SciPy method whose single run exceeds
+default 5), BENCH_SCIPY_RUN_MAX_S (give up a SciPy method whose single run exceeds
 this, default 40)."""
 import argparse
 import csv
@@ -474,47 +474,14 @@ def have_subcommand(bpsim, cmd):
     return re.search(r"^\s+" + cmd + r"\s", p.stdout + p.stderr, re.M) is not None
 
 
-def sec_sweep(R, reps, npts, ncv):
-    log("6: sweep throughput")
-    res = []
-    for label, sets, n in (("exact", [], npts), ("CVODE bdf", ["solver.method=bdf"], ncv)):
-        def one(j, sets=sets, n=n, label=label):
-            d = os.path.join(R.runs, f"sweep-{label.split()[0].lower()}-j{j}")
-            shutil.rmtree(d, ignore_errors=True)
-            cmd = [R.bpsim, "sweep", "cases/stiffness-sweep.ini", "--vary",
-                   f"beam.kappa_o=log:0.2:10:{n}", "-j", str(j), "-o", d, "--no-progress"]
-            for s in sets:
-                cmd += ["--set", s]
-            t0 = time.perf_counter()
-            p = subprocess.run(cmd, capture_output=True, text=True)
-            wall = time.perf_counter() - t0
-            if p.returncode != 0:
-                raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
-            m = re.search(r"([0-9.]+) points/s", p.stderr)
-            pts = []
-            try:
-                with open(os.path.join(d, "sweep.csv")) as fh:
-                    rd = csv.reader(fh)
-                    hdr = next(rd)
-                    iw = hdr.index("wall_time_s")
-                    pts = [float(row[iw]) for row in rd if row]
-            except (OSError, ValueError, StopIteration):
-                pts = []
-            return {"wall_time_s": wall, "pps": n / wall,
-                    "pps_own": float(m.group(1)) if m else math.nan, "point_s": pts,
-                    "load": os.getloadavg()[0]}
-        r1, r2 = interleaved([lambda: one(1), lambda: one(2)], reps)
-        b1, b2 = best(r1), best(r2)
-        pt = b1["point_s"]
-        tot, mx = (sum(pt), max(pt)) if pt else (math.nan, math.nan)
-        res.append({"label": label, "points": n, "j1": b1, "j2": b2,
-                    "speedup": b1["wall_time_s"] / b2["wall_time_s"],
-                    "compute_s": tot, "max_point_s": mx,
-                    "ideal": tot / max(tot / 2, mx) if pt else math.nan,
-                    "load": max(r["load"] for r in r1 + r2)})
-        log(f"   {label}, {n} points: -j 1 {b1['pps']:.1f} points/s, -j 2 {b2['pps']:.1f} "
-            f"points/s ({b1['wall_time_s'] / b2['wall_time_s']:.2f}x)")
-    return res
+def load_sweep(out):
+    """The sweep-throughput results of scripts/bench_throughput.py (run first by bench.sh):
+    one measurement, reported in its own section and used by the target table here."""
+    try:
+        with open(os.path.join(out, "sweep.json")) as f:
+            return {r["label"]: r for r in json.load(f)["sweeps"]}
+    except (OSError, ValueError, KeyError):
+        return None
 
 
 # -- report -------------------------------------------------------------------------------------
@@ -567,7 +534,7 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
     if busy > 0.3:
         w(f"**Contended machine: other processes used {info['busy_start']:.1f}, "
           f"{info['busy_sweep']:.1f} and {info['busy_end']:.1f} of the {info['cores']} cores "
-          f"(at the start, before the sweep, at the end).  Absolute times are inflated and "
+          f"(at the start, after the measurements, at the end).  Absolute times are inflated and "
           f"the -j 2 results cannot show the parallel speed-up; rerun on an idle machine.**\n")
     w(f"Commit {info['commit']}{' (src/include/Makefile modified in the work tree)' if info['dirty'] else ''}; "
       f"{info['cpu']}, {info['cores']} cores; load average {info['load'][0]:.2f} at the start, "
@@ -613,15 +580,17 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
         ", ".join(f"{f:.1f}" for f in fits) + " states (cable, linear)"
     w(f"| `linear_solver = auto` picks by a measured crossover | BP_AUTO_DENSE_MAX = {args.dense_max} "
       f"in include/bpsim/solver.h; {band} | {'PASS' if ok else 'MISS: set ' + str(rec)} |")
-    if have_sweep:
-        ex = s6[0]
-        w(f"| exact sweep >= 1000 points/s with -j 2 ({ex['points']} points) | {ex['j2']['pps']:.0f} points/s | "
-          f"{'PASS' if ex['j2']['pps'] >= 1000 else 'MISS'} |")
-        for r in s6:
-            w(f"| {r['label']} sweep: -j 2 >= 1.8x faster than -j 1 | {r['speedup']:.2f}x | "
-              f"{'PASS' if r['speedup'] >= 1.8 else 'MISS'} |")
+    if s6 and "exact" in s6:
+        ex = s6["exact"]
+        w(f"| exact sweep >= 1000 points/s with -j 2 ({ex['points']} points) | "
+          f"{ex['j2_on']['pps']:.0f} points/s | {'PASS' if ex['j2_on']['pps'] >= 1000 else 'MISS'} |")
+        for label in ("exact", "cvode"):
+            if label in s6:
+                r = s6[label]
+                w(f"| {label} sweep: -j 2 >= 1.8x faster than -j 1 | {r['speedup_on']:.2f}x | "
+                  f"{'PASS' if r['speedup_on'] >= 1.8 else 'MISS'} |")
     else:
-        w("| sweep throughput -j 1 / -j 2 | `bpsim sweep` not in this build | MISSING |")
+        w("| sweep throughput -j 1 / -j 2 | no sweep.json from scripts/bench_throughput.py | MISSING |")
     for r in s2:
         if "Fig. 8" in r["name"] and "Dt = 0" not in r["name"]:
             w(f"| issue 4 §5: {r['name']}, full 20 s, well under a second | "
@@ -769,26 +738,10 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
 
     # 6
     w("## 6. Sweep throughput\n")
-    if have_sweep:
-        w("`bpsim sweep cases/stiffness-sweep.ini --vary beam.kappa_o=log:0.2:10:N -j J` "
-          "(linear paper case, 10 modes, 20 s); points/s = points / wall time of the whole "
-          "command (bpsim's own figure in brackets).\n")
-        w("| path | points | -j 1 | -j 2 | -j 2 / -j 1 | parallel efficiency | point compute (sum, largest) | -j 2 bound from the point costs | max load average |")
-        w("|---|---|---|---|---|---|---|---|---|")
-        for r in s6:
-            w(f"| {r['label']} | {r['points']} | {r['j1']['pps']:.1f}/s ({r['j1']['pps_own']:.1f}) | "
-              f"{r['j2']['pps']:.1f}/s ({r['j2']['pps_own']:.1f}) | {r['speedup']:.2f}x | "
-              f"{100 * r['speedup'] / 2:.0f} % | {fmt_t(r['compute_s'])}, {fmt_t(r['max_point_s'])} "
-              f"(of {fmt_t(r['j1']['wall_time_s'])} at -j 1) | {r['ideal']:.2f}x | {r['load']:.1f} |")
-        w("\nPoint compute = the sum of the `wall_time_s` column of sweep.csv (the run of each "
-          "point inside its worker); the rest of the -j 1 time is per-point overhead (process "
-          "pool, case set-up, point files).  The bound is sum / max(sum/2, largest point).  A "
-          "load average above 2 means other processes held the cores during the measurement.\n")
-        w(f"\nThe CVODE sweep uses {s6[1]['points']} points (BENCH_SWEEP_CVODE_POINTS): a "
-          "CVODE point of this sweep costs 0.1-1 s (the stiff end of the kappa_o range has "
-          "high flexural frequencies), 1000 of them would not fit the bench budget.\n")
-    else:
-        w("`bpsim sweep` is not in this build: MISSING.\n")
+    w("Measured by scripts/bench_throughput.py (section \"Sweep throughput (worker reuse on / "
+      "off)\" below): points/s of a 1000-point linear kappa_o sweep, exact and CVODE, -j 1 "
+      "and -j 2, the parallel efficiency and what the worker's mode cache and solver "
+      "recycling save.\n")
     return "\n".join(L)
 
 
@@ -858,8 +811,6 @@ def main():
             m = re.search(r"#define\s+BP_AUTO_DENSE_MAX\s+(\d+)", f.read())
             args.dense_max = int(m.group(1)) if m else -1
     t_fig8 = float(os.environ.get("BENCH_FIG8_T_END", "5"))
-    npts = int(os.environ.get("BENCH_SWEEP_POINTS", "1000"))
-    ncv = int(os.environ.get("BENCH_SWEEP_CVODE_POINTS", "20"))
     run_max = float(os.environ.get("BENCH_SCIPY_RUN_MAX_S", "40"))
     os.makedirs(args.out, exist_ok=True)
     if args.report_only:
@@ -891,8 +842,7 @@ def main():
     s4b = sec_real_sizes(R, args.reps, have_coupled, t_fig8)
     s5 = sec_modecost(R, args.reps, t_fig8, args.quick)
     info["busy_sweep"] = others_busy_cores()
-    log(f"   other processes use {info['busy_sweep']:.2f} cores before the sweep")
-    s6 = sec_sweep(R, args.reps, npts, ncv) if have_sweep else None
+    s6 = load_sweep(args.out) if have_sweep else None
     info["busy_end"] = others_busy_cores()
     info["total_s"] = time.perf_counter() - T_START
     info["load_end"] = os.getloadavg()
