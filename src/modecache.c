@@ -154,6 +154,17 @@ static void flex_key(mc_key *k, const bp_flex_params *p, int n)
     KEY_I(k, n);
 }
 
+/* After a miss: count it, and cache the set the create function just made (rc == 0). */
+static int settle_miss(bp_modecache *mc, const mc_key *k, int rc, void *set)
+{
+    mc->st.misses++;
+    if (rc)
+        mc->st.failures++;
+    else
+        insert(mc, k, set);
+    return rc;
+}
+
 int bp_modecache_flex(bp_modecache *mc, const bp_flex_params *p, int n, bp_flexmodes **out)
 {
     *out = NULL;
@@ -163,13 +174,8 @@ int bp_modecache_flex(bp_modecache *mc, const bp_flex_params *p, int n, bp_flexm
     flex_key(&k, p, n);
     if ((*out = lookup(mc, &k)))
         return 0;
-    mc->st.misses++;
     int rc = bp_flexmodes_create(p, n, out);
-    if (rc)
-        mc->st.failures++;
-    else
-        insert(mc, &k, *out);
-    return rc;
+    return settle_miss(mc, &k, rc, *out);
 }
 
 int bp_modecache_flex_nd(bp_modecache *mc, double kappa_o, double mu_r, int n,
@@ -199,13 +205,8 @@ int bp_modecache_cable(bp_modecache *mc, const bp_cable_params *p, int n, bp_cab
     KEY_I(&k, n);
     if ((*out = lookup(mc, &k)))
         return 0;
-    mc->st.misses++;
     int rc = bp_cablemodes_create(p, n, out);
-    if (rc)
-        mc->st.failures++;
-    else
-        insert(mc, &k, *out);
-    return rc;
+    return settle_miss(mc, &k, rc, *out);
 }
 
 int bp_modecache_axial(bp_modecache *mc, const bp_axial_params *p, int n, bp_axialmodes **out)
@@ -229,11 +230,6 @@ int bp_modecache_axial(bp_modecache *mc, const bp_axial_params *p, int n, bp_axi
     KEY_I(&k, n);
     if ((*out = lookup(mc, &k)))
         return 0;
-    mc->st.misses++;
     int rc = bp_axialmodes_create(p, n, out);
-    if (rc)
-        mc->st.failures++;
-    else
-        insert(mc, &k, *out);
-    return rc;
+    return settle_miss(mc, &k, rc, *out);
 }

@@ -389,6 +389,17 @@ static double ellip_K(double k)
     return M_PI / (2.0 * a);
 }
 
+/* A beam so heavy and stiff that the pivot moves by ~1e-7 of the swing: the pendulum swings
+ * as if hung from a fixed point (20 s at rtol 1e-10); EA_N sets the cable's stiffness. */
+static void heavy_stiff_beam(bp_case *c, double EA_N)
+{
+    c->mass_per_length_kg_m *= 1e4;
+    c->EI_Nm2 *= 1e6;
+    c->EA_N = EA_N;
+    c->t_end_s = 20.0;
+    c->rtol = 1e-10;
+}
+
 static void test_large_swing(void)
 {
     /* (a) heavy, stiff beam (mb x 1e4, EI x 1e6: omega_1 = 12.7 rad/s, tip mass ratio 1e-5,
@@ -399,11 +410,7 @@ static void test_large_swing(void)
         {"rigid", BP_CABLE_RIGID, 44.5}, {"stiff spring (EA 1e6 N)", BP_CABLE_SPRING, 1e6}};
     for (int i = 0; i < 2; ++i) {
         bp_case c = paper_case(0.0, v[i].cm);
-        c.mass_per_length_kg_m *= 1e4;
-        c.EI_Nm2 *= 1e6;
-        c.EA_N = v[i].EA;
-        c.t_end_s = 20.0;
-        c.rtol = 1e-10;
+        heavy_stiff_beam(&c, v[i].EA);
         bp_model *m = create(&c);
         if (!m) { CHECK(v[i].name, 0); continue; }
         bp_coupled_set_swing(m, -th0, 0.0);
@@ -687,11 +694,7 @@ static void test_initial_swing(void)
         {"rigid", BP_CABLE_RIGID, 44.5}, {"stiff spring (EA 1e6 N)", BP_CABLE_SPRING, 1e6}};
     for (int i = 0; i < 2; ++i) {
         bp_case c = swing_case(u[i].cm, "0.5", "0");
-        c.mass_per_length_kg_m *= 1e4;
-        c.EI_Nm2 *= 1e6;
-        c.EA_N = u[i].EA;
-        c.t_end_s = 20.0;
-        c.rtol = 1e-10;
+        heavy_stiff_beam(&c, u[i].EA);
         bp_model *m = create(&c);
         if (!m) { CHECK(u[i].name, 0); continue; }
         energy_watch w = {0};

@@ -486,21 +486,9 @@ def load_sweep(out):
 
 # -- report -------------------------------------------------------------------------------------
 
-def others_busy_cores(seconds=1.0):
-    """Cores' worth of CPU used by other processes over `seconds` while the bench idles
-    (from /proc/stat): a contended machine makes -j 2 and absolute times meaningless."""
-    def snap():
-        with open("/proc/stat") as f:
-            v = [float(x) for x in f.readline().split()[1:]]
-        return sum(v), v[3] + (v[4] if len(v) > 4 else 0.0)
-    try:
-        t0, i0 = snap()
-        time.sleep(seconds)
-        t1, i1 = snap()
-    except OSError:
-        return math.nan
-    total = t1 - t0
-    return (os.cpu_count() or 1) * (1.0 - (i1 - i0) / total) if total > 0 else math.nan
+# one measure of the other processes' load for both bench scripts
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from bench_throughput import busy_cores as others_busy_cores  # noqa: E402
 
 
 def machine_info(bpsim):
