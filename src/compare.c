@@ -153,8 +153,11 @@ int bp_cmd_compare(int argc, char **argv)
             c.method = BP_METHOD_BDF;
         bp_case_error e;
         if (bp_case_validate(&c, 0, &e)) {
+            /* e.g. model.initial_angle_rad, which only the coupled model can start from:
+             * the variant is reported as failed, never silently left out */
             snprintf(v[i].err, sizeof v[i].err, "%s", e.message);
             ++failures;
+            fprintf(stderr, "bpsim compare: %-20s %s\n", v[i].name, v[i].err);
             continue;
         }
         bp_model *m = NULL;
@@ -244,7 +247,11 @@ int bp_cmd_compare(int argc, char **argv)
         failures = -1;
     } else {
         snprintf(path, sizeof path, "%s/compare.csv", dir);
-        printf("bpsim compare: %d variants -> %s\n", nv, path);
+        if (failures)
+            printf("bpsim compare: %d variants, %d failed (see above) -> %s\n", nv, failures,
+                   path);
+        else
+            printf("bpsim compare: %d variants -> %s\n", nv, path);
     }
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);

@@ -137,6 +137,15 @@ expect 2 "model.initial_angle_rad = 3.2: out of range (allowed: (-3.14159, 3.141
 expect 0 "" "model.initial_angle_rad = 0 with model.type = linear" -- \
   "$BPSIM" run "$tmp/swing.ini" --set model.type=linear --set model.initial_angle_rad=0 -o "$tmp/sw1"
 
+# compare: a variant the case cannot run is reported, never silently left out
+cases=$(cd "$(dirname "$0")/.." && pwd)/cases
+expect 3 "linear .*an initial swing needs model.type = coupled" "compare: a refused variant is named" -- \
+  "$BPSIM" compare "$cases/coupled-fig8.ini" --set model.initial_angle_rad=0.1 \
+  --set solver.t_end_s=0.2 --set output.snapshots_s= -o "$tmp/cmp"
+grep -q '^linear,.*"failed: an initial swing' "$tmp/cmp/compare.csv" && grep -q '^coupled,.*,ok$' "$tmp/cmp/compare.csv" &&
+  grep -q "3 variants, 2 failed" "$tmp/out" && ok "compare: compare.csv marks the refused variants failed, the coupled one ok" ||
+  bad "compare: refused variants not in compare.csv: $(head -c 300 "$tmp/cmp/compare.csv" 2>/dev/null)"
+
 # the README's case-file key table is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/README.md
 if [ -f "$readme" ]; then
