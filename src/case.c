@@ -129,12 +129,15 @@ static const key_def keys[] = {
      "the cable's own angle (default), or phi = yp/lc as printed in Eq. (30b)"},
     {"model", "initial_angle_rad", K_DOUBLE, F(initial_angle_rad), 0, -M_PI, M_PI, 1, 1, 0,
      NULL, "rad",
-     "coupled model: cable angle theta from the vertical at t = 0 (positive toward +x), "
-     "the mass moving with the pivot unless initial_rate_rad_s; an elastic cable starts "
-     "stretched for its quasi-static tension at that angle (docs/coupled-model.md). Other "
+     "cable angle theta from the vertical at t = 0 (positive toward +x), the beam "
+     "undeformed, the mass moving with the pivot unless initial_rate_rad_s. Coupled model: "
+     "exact geometry, an elastic cable starts stretched for its quasi-static tension "
+     "(docs/coupled-model.md); linear and delayed: the mass displaced by lc sin(theta) "
+     "projected on the modes (the delayed model's cable starts unstretched); cable, axial "
      "models: 0 only"},
     {"model", "initial_rate_rad_s", K_DOUBLE, F(initial_rate_rad_s), 0, RANGE(-1e3, 1e3), NULL,
-     "rad/s", "coupled model: theta' at t = 0, about the pivot. Other models: 0 only"},
+     "rad/s", "theta' at t = 0, about the pivot (linear and delayed: the mass moving at lc "
+     "cos(theta) theta' relative to the beam). Cable, axial models: 0 only"},
     {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 2), method_names, "-",
      "bdf | adams | exact (closed form, linear model only)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
@@ -736,19 +739,27 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             return 2;
         }
     }
-    /* an initial swing: only the coupled model has the cable angle as a state; the
-     * linear and delayed models start from the hanging pendulum, the cable and axial
-     * models prescribe the swing */
+    /* an initial swing: the coupled model has the cable angle as a state, the linear and
+     * delayed models project the displaced mass on their modes; the cable and axial
+     * models prescribe the swing, and there is nothing to swing without the pendulum */
     for (int i = 0; i < 2; ++i) {
         double val = i ? c->initial_rate_rad_s : c->initial_angle_rad;
         const char *key = i ? "initial_rate_rad_s" : "initial_angle_rad";
-        if (c->type != BP_MODEL_COUPLED && val != 0.0) {
+        int takes = c->type == BP_MODEL_COUPLED || c->type == BP_MODEL_LINEAR ||
+                    c->type == BP_MODEL_DELAYED;
+        if (val != 0.0 && (!takes || !c->enabled)) {
             char full[64];
             snprintf(full, sizeof full, "model.%s", key);
             snprintf(v, sizeof v, "%g", val);
-            set_err(err, file, line_of(p, "model", key), full, v,
-                    "an initial swing needs model.type = coupled (the %s model starts with "
-                    "the pendulum hanging; allowed here: 0)", bp_model_name(c->type));
+            if (!takes)
+                set_err(err, file, line_of(p, "model", key), full, v,
+                        "an initial swing needs model.type = linear, delayed or coupled (the "
+                        "%s model prescribes the swing; allowed here: 0)",
+                        bp_model_name(c->type));
+            else
+                set_err(err, file, line_of(p, "model", key), full, v,
+                        "an initial swing needs the pendulum (pendulum.enabled = true; "
+                        "allowed here: 0)%s", "");
             return 2;
         }
     }

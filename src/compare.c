@@ -153,9 +153,13 @@ int bp_cmd_compare(int argc, char **argv)
             c.method = BP_METHOD_BDF;
         bp_case_error e;
         if (bp_case_validate(&c, 0, &e)) {
-            /* e.g. model.initial_angle_rad, which only the coupled model can start from:
-             * the variant is reported as failed, never silently left out */
-            snprintf(v[i].err, sizeof v[i].err, "%s", e.message);
+            /* e.g. a case without [cable] for the delayed and coupled variants: the variant
+             * is reported as failed, never silently left out */
+            if (e.key[0])
+                snprintf(v[i].err, sizeof v[i].err, "%.100s = %.60s: %.300s", e.key, e.value,
+                         e.message);
+            else
+                snprintf(v[i].err, sizeof v[i].err, "%s", e.message);
             ++failures;
             fprintf(stderr, "bpsim compare: %-20s %s\n", v[i].name, v[i].err);
             continue;

@@ -898,6 +898,9 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
     /* the linear model of the same case (dwL, dQ_xxL) */
     bp_case cl = *c;
     cl.type = BP_MODEL_LINEAR;
+    /* the reference's swing is this model's exact dX0, dXd0 (add_free_swing), not the
+     * linear model's own reading of the keys */
+    cl.initial_angle_rad = cl.initial_rate_rad_s = 0.0;
     char lerr[256];
     int rc = bp_linear_create(&cl, &C->lin, lerr, sizeof lerr);
     if (rc) {
@@ -917,10 +920,7 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
         C->lin_ad0 = calloc((size_t)lf->n, sizeof(double));
         if (!C->lin_a0 || !C->lin_ad0)
             return fail(m, -1);
-        for (int j = 0; j < lf->n; ++j) {
-            C->lin_a0[j] = C->mp * lf->Y_m[j] * dX0 / lf->Njj_kg[j];
-            C->lin_ad0[j] = C->mp * lf->Y_m[j] * dXd0 / lf->Njj_kg[j];
-        }
+        bp_flexmodes_swing_state(lf, C->mp, dX0, dXd0, C->lin_a0, C->lin_ad0);
         C->zeta_lin = c->damping_ratio;
     }
     int nc = 0;

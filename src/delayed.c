@@ -418,8 +418,8 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
         bp_model_free(m);
         return -1;
     }
-    /* initial state: the flexural block as the linear model (comoving / rest), the cable
-     * and the extension at rest and unstretched */
+    /* initial state: the flexural block as the linear model (comoving / rest, plus an
+     * initial swing), the cable and the extension at rest and unstretched */
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
     if (!m->y0) {
         bp_model_free(m);
@@ -427,13 +427,16 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
     }
     double fd0;
     bp_base_eval(&D->base, 0.0, NULL, &fd0, NULL);
-    for (int j = 0; j < nf; ++j)
-        m->y0[bp_v(&m->layout, BP_BLK_FLEX, j)] =
-            c->initial_state == BP_INIT_COMOVING ? D->nb_flex[j] * fd0 : 0.0;
-    /* the linear reference for dwL, dQ_xxL */
+    /* (also rewrites D->nb_flex, with the same values as above) */
+    int rc = bp_linear_initial_state(c, D->flex, D->nb_flex, fd0, &m->layout, m->y0);
+    if (rc) {
+        bp_model_free(m);
+        return -1;
+    }
+    /* the linear reference for dwL, dQ_xxL (the same initial swing, if any) */
     bp_case lc = *c;
     lc.type = BP_MODEL_LINEAR;
-    int rc = bp_linear_create(&lc, &D->lin, err, errlen);
+    rc = bp_linear_create(&lc, &D->lin, err, errlen);
     if (rc || !D->lin->exact_state) {
         bp_model_free(m);
         return rc ? rc : 2;

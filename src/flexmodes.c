@@ -341,3 +341,16 @@ int bp_flex_det4(double w_tilde, double kappa_o, double mu_r, double *det, doubl
     }
     return 0;
 }
+
+int bp_flexmodes_swing_state(const bp_flexmodes *m, double mass_kg, double dX_m,
+                             double dXd_m_s, double *a0, double *ad0)
+{
+    if (!m->Y_m || !(mass_kg > 0))
+        return -1;
+    for (int j = 0; j < m->n; ++j) {
+        double w = mass_kg * m->Y_m[j] / m->Njj_kg[j];
+        a0[j] = w * dX_m;
+        ad0[j] = w * dXd_m_s;
+    }
+    return 0;
+}

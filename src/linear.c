@@ -24,6 +24,40 @@
 #include "bpsim/modalblock.h"
 #include "bpsim/model.h"
 
+/* The flexural block's initial state b_j(0), b_j'(0) (DESIGN.md §3), shared with the
+ * delayed model: the base state (comoving: a_j = a_j' = 0, so b_j'(0) = N~_j f'(0); rest:
+ * b_j = b_j' = 0), plus an initial swing (model.initial_angle_rad / initial_rate_rad_s):
+ * the mass displaced by lc sin(theta0) and moving at lc cos(theta0) theta0' relative to the
+ * undeformed beam (the geometry the coupled model starts from), in the modes by their mass
+ * orthogonality (bp_flexmodes_swing_state).  Also fills nb_over_njj (N_bj/N_jj, corrected
+ * or as printed).  f(0) = 0 for every base motion (base.h), so b_j(0) = a_j(0). */
+int bp_linear_initial_state(const bp_case *c, const bp_flexmodes *modes, double *nb_over_njj,
+                            double fd0, const bp_layout *lay, double *y0)
+{
+    int n = modes->n;
+    for (int j = 0; j < n; ++j) {
+        double nb = c->paper_nb ? modes->Nbj_paper_kg[j] : modes->Nbj_kg[j];
+        nb_over_njj[j] = nb / modes->Njj_kg[j];
+        y0[bp_q(lay, BP_BLK_FLEX, j)] = 0.0;
+        y0[bp_v(lay, BP_BLK_FLEX, j)] =
+            c->initial_state == BP_INIT_COMOVING ? nb_over_njj[j] * fd0 : 0.0;
+    }
+    if (c->initial_angle_rad == 0.0 && c->initial_rate_rad_s == 0.0)
+        return 0;
+    double *a0 = malloc(2 * (size_t)n * sizeof(double));
+    if (!a0)
+        return -1;
+    double th = c->initial_angle_rad, lc = c->cable_length_m;
+    int rc = bp_flexmodes_swing_state(modes, c->enabled ? c->mass_kg : 0.0, lc * sin(th),
+                                      lc * cos(th) * c->initial_rate_rad_s, a0, a0 + n);
+    for (int j = 0; j < n && !rc; ++j) {
+        y0[bp_q(lay, BP_BLK_FLEX, j)] += a0[j];
+        y0[bp_v(lay, BP_BLK_FLEX, j)] += a0[n + j];
+    }
+    free(a0);
+    return rc;
+}
+
 static const char *const linear_cols[] = {"t_s",   "base_m",  "wL_m",       "wL_rel_m",
                                           "yp_m",  "phi_rad", "dwL_dt_m_s", "Q_N"};
 
@@ -211,12 +245,11 @@ int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, 
     bp_base_eval(&L->base, 0.0, NULL, &fd0, NULL);
     bp_base true_base = L->base;
     true_base.duration_s = c->duration_s;
+    if (bp_linear_initial_state(c, L->modes, L->nb_over_njj, fd0, &m->layout, m->y0)) {
+        bp_model_free(m);
+        return -1;
+    }
     for (int j = 0; j < n; ++j) {
-        double nb = c->paper_nb ? L->modes->Nbj_paper_kg[j] : L->modes->Nbj_kg[j];
-        L->nb_over_njj[j] = nb / L->modes->Njj_kg[j];
-        m->y0[bp_q(&m->layout, BP_BLK_FLEX, j)] = 0.0;
-        m->y0[bp_v(&m->layout, BP_BLK_FLEX, j)] =
-            c->initial_state == BP_INIT_COMOVING ? L->nb_over_njj[j] * fd0 : 0.0;
         double w = L->modes->omega_rad_s[j];
         if (!L->exact ||
             bp_exact_init(&L->exact[j], &true_base, w, L->zeta, L->nb_over_njj[j] * w * w,

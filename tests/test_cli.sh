@@ -118,7 +118,8 @@ expect 0 "" "modes sweep" -- "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 
 [ "$(wc -l < "$tmp/sw/modes_sweep.csv")" -eq 9 ] && ok "8 sweep rows" || bad "sweep rows"
 expect 2 "expected A:B:N" "bad --kappa-o" -- "$BPSIM" modes --kappa-o 1:2 --mu-r 5
 
-# the initial swing of the coupled model: case keys, refused by the other models
+# the initial swing: case keys of the coupled, linear and delayed models, refused by the
+# cable and axial models and without the pendulum
 printf '[cable]\nEA_N = 44.5\ndensity_kg_m3 = 1100\n[model]\ntype = coupled\ninitial_angle_rad = 0.5\n' > "$tmp/cpl.ini"
 sed 's/^amplitude_m = 0.01/amplitude_m = 0/' "$good" > "$tmp/c0.ini"
 cat "$tmp/c0.ini" "$tmp/cpl.ini" > "$tmp/swing.ini"
@@ -127,24 +128,35 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "theta_rad") c = i }
          NR == 2 { exit !(c && $c == 0.5) }' "$tmp/sw0/history.csv" &&
   ok "history.csv: theta_rad(0) = 0.5" || bad "theta_rad(0): $(head -2 "$tmp/sw0/history.csv")"
 line=$(grep -n '^initial_angle_rad' "$tmp/swing.ini" | cut -d: -f1)
-expect 2 "swing.ini:$line: model.initial_angle_rad = 0.5: an initial swing needs model.type = coupled (the linear model" \
-  "initial angle with model.type = linear" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=linear -o "$tmp/o"
-expect 2 "model.initial_rate_rad_s = 0.1: an initial swing needs model.type = coupled (the delayed model" \
-  "initial rate with model.type = delayed" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=delayed \
-  --set model.initial_angle_rad=0 --set model.initial_rate_rad_s=0.1 -o "$tmp/o"
+expect 2 "swing.ini:$line: model.initial_angle_rad = 0.5: an initial swing needs model.type = linear, delayed or coupled (the cable model" \
+  "initial angle with model.type = cable" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=cable -o "$tmp/o"
+expect 2 "model.initial_rate_rad_s = 0.1: an initial swing needs the pendulum" \
+  "initial rate without the pendulum" -- "$BPSIM" run "$tmp/swing.ini" --set model.type=linear \
+  --set pendulum.enabled=false --set model.initial_angle_rad=0 --set model.initial_rate_rad_s=0.1 -o "$tmp/o"
+# linear: the displaced mass projected on the modes gives yp(0) = lc sin(0.5) and a beam
+# at rest to the truncation's accuracy (good.ini: lc = 5 m)
+expect 0 "" "linear model from model.initial_angle_rad = 0.5" -- "$BPSIM" run "$tmp/swing.ini" \
+  --set model.type=linear --set model.flex_modes=30 -o "$tmp/swl"
+awk -F, 'NR == 2 { d = $5 - 5 * sin(0.5); if (d < 0) d = -d; w = $3 < 0 ? -$3 : $3;
+                   printf "    yp(0) - lc sin(0.5) = %.3g m, wL(0) = %.3g m\n", d, w; exit !(d < 1e-6 && w < 1e-5) }' \
+  "$tmp/swl/history.csv" && ok "linear: yp(0) = lc sin(theta0), wL(0) = 0 (30 modes)" || bad "linear initial swing: $(sed -n 2p "$tmp/swl/history.csv")"
 expect 2 "model.initial_angle_rad = 3.2: out of range (allowed: (-3.14159, 3.14159) rad)" \
   "initial angle beyond pi" -- "$BPSIM" run "$tmp/swing.ini" --set model.initial_angle_rad=3.2 -o "$tmp/o"
 expect 0 "" "model.initial_angle_rad = 0 with model.type = linear" -- \
   "$BPSIM" run "$tmp/swing.ini" --set model.type=linear --set model.initial_angle_rad=0 -o "$tmp/sw1"
 
-# compare: a variant the case cannot run is reported, never silently left out
+# compare: a variant the case cannot run is reported, never silently left out (the paper
+# case has no [cable]: the delayed and coupled variants are refused by validation)
 cases=$(cd "$(dirname "$0")/.." && pwd)/cases
-expect 3 "linear .*an initial swing needs model.type = coupled" "compare: a refused variant is named" -- \
-  "$BPSIM" compare "$cases/coupled-fig8.ini" --set model.initial_angle_rad=0.1 \
-  --set solver.t_end_s=0.2 --set output.snapshots_s= -o "$tmp/cmp"
-grep -q '^linear,.*"failed: an initial swing' "$tmp/cmp/compare.csv" && grep -q '^coupled,.*,ok$' "$tmp/cmp/compare.csv" &&
-  grep -q "3 variants, 2 failed" "$tmp/out" && ok "compare: compare.csv marks the refused variants failed, the coupled one ok" ||
+expect 3 "coupled .*cable.EA_N = .*missing required key" "compare: a refused variant is named" -- \
+  "$BPSIM" compare "$cases/paper.ini" --set solver.t_end_s=0.2 --set output.snapshots_s= -o "$tmp/cmp"
+grep -q '^coupled,.*"failed: cable.EA_N' "$tmp/cmp/compare.csv" && grep -q '^linear,.*,ok$' "$tmp/cmp/compare.csv" &&
+  grep -q "3 variants, 2 failed" "$tmp/out" && ok "compare: compare.csv marks the refused variants failed, the linear one ok" ||
   bad "compare: refused variants not in compare.csv: $(head -c 300 "$tmp/cmp/compare.csv" 2>/dev/null)"
+# with an initial swing all three models run
+expect 0 "" "compare from model.initial_angle_rad = 0.1: linear, delayed, coupled" -- \
+  "$BPSIM" compare "$cases/coupled-fig8.ini" --set model.initial_angle_rad=0.1 \
+  --set solver.t_end_s=0.5 --set output.snapshots_s= -o "$tmp/cmp2"
 
 # the README's case-file key table is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/README.md

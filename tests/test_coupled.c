@@ -791,20 +791,65 @@ static void test_initial_swing(void)
         CHECK_ABS("small swing, 20 modes: |wL - wL_linear| / max |wL|", e[1], 0.0, 1e-4);
         CHECK("small swing: 20 modes >= 4x closer than 10 (truncation)", 4.0 * e[1] < e[0]);
     }
-    /* (f) the other models refuse a nonzero initial swing */
+    /* (f) the linear and delayed models take the swing too (projected on their modes,
+     * tests/test_fe_vs_modal.c checks the linear one against an FE free vibration); the
+     * cable and axial models, which prescribe the swing, refuse it */
     bp_model_type other[] = {BP_MODEL_LINEAR, BP_MODEL_DELAYED, BP_MODEL_CABLE, BP_MODEL_AXIAL};
     for (int i = 0; i < 4; ++i)
         for (int k = 0; k < 2; ++k) {
             bp_case c = swing_case(BP_CABLE_SPRING, k ? "0" : "0.5", k ? "0.1" : "0");
             c.type = other[i];
             bp_case_error e;
-            int rc = bp_case_validate(&c, 0, &e);
+            int rc = bp_case_validate(&c, 0, &e), takes = i < 2;
             char what[160];
-            snprintf(what, sizeof what, "model.type = %s: nonzero %s refused (exit 2)",
-                     bp_model_name(other[i]), k ? "initial_rate_rad_s" : "initial_angle_rad");
-            CHECK(what, rc == 2 && strstr(e.key, k ? "initial_rate_rad_s" : "initial_angle_rad") &&
-                            strstr(e.message, "model.type = coupled"));
+            snprintf(what, sizeof what, "model.type = %s: nonzero %s %s", bp_model_name(other[i]),
+                     k ? "initial_rate_rad_s" : "initial_angle_rad",
+                     takes ? "accepted" : "refused (exit 2)");
+            CHECK(what, takes ? rc == 0
+                              : rc == 2 && strstr(e.key, k ? "initial_rate_rad_s" : "initial_angle_rad") &&
+                                    strstr(e.message, "model.type = linear, delayed or coupled"));
         }
+    /* (g) one linear reading of the keys: with a rigid cable the coupled model's mass
+     * starts at lc sin(theta0) exactly, so the linear model run from the same keys is the
+     * coupled model's own reference, wL_linear = wL - dwL, to round-off */
+    {
+        bp_case cc = swing_case(BP_CABLE_RIGID, "0.05", "0.02"), cl = cc;
+        cc.t_end_s = cl.t_end_s = 2.0;
+        cl.type = BP_MODEL_LINEAR;
+        cl.method = BP_METHOD_EXACT;
+        bp_model *mc = create(&cc), *ml = NULL;
+        bp_run_result rc_, rl;
+        char err[512] = "model not created";
+        if (bp_test_validate(&cl) || bp_model_create(&cl, &ml, err, sizeof err))
+            ml = NULL;
+        int ok = mc && ml && !bp_run(&cc, mc, &rc_, err, sizeof err) &&
+                 !bp_run(&cl, ml, &rl, err, sizeof err);
+        double d = INFINITY, sc = 0.0;
+        if (ok) {
+            int cdw = -1;
+            for (int j = 0; j < rc_.history.ncols; ++j)
+                if (!strcmp(rc_.history.names[j], "dwL_m"))
+                    cdw = j;
+            d = 0.0;
+            for (long r = 0; r < rl.history.nrows && r < rc_.history.nrows && cdw >= 0; ++r) {
+                double wl_ref = bp_table_at(&rc_.history, r, 2) - bp_table_at(&rc_.history, r, cdw);
+                d = fmax(d, fabs(wl_ref - bp_table_at(&rl.history, r, 2)));
+                sc = fmax(sc, fabs(bp_table_at(&rl.history, r, 2)));
+            }
+            if (cdw < 0)
+                d = INFINITY;
+            bp_run_result_free(&rc_);
+            bp_run_result_free(&rl);
+        }
+        if (!ok)
+            printf("  (run failed: %s)\n", err);
+        printf("  rigid cable, theta0 0.05 rad, 0.02 rad/s: |(wL - dwL) - wL_linear| = %.3g m "
+               "(max |wL_linear| %.3g m)\n", d, sc);
+        CHECK("linear model from the swing keys = the coupled model's linear reference",
+              ok && sc > 0 && d <= 1e-12 * sc + 1e-15);
+        bp_model_free(mc);
+        bp_model_free(ml);
+    }
 }
 
 /* ---- interface ------------------------------------------------------------------------ */

@@ -13,7 +13,15 @@
  *    within 1e-3 (10 modes + static correction) and the printed one off by more than 10%.
  * 3. The impulsive "rest" start (Eq. 18) against the time-exact FE solution: the pendulum
  *    (dominated by the first dyad) within 1e-3 (measured 1.3e-5); the tip, where the
- *    impulsive start leaves every mode ringing, within 1e-2 (measured 2.1e-3). */
+ *    impulsive start leaves every mode ringing, within 1e-2 (measured 2.1e-3).
+ * 4. A free swing (model.initial_angle_rad = 0.05 rad, no base motion, released from rest
+ *    with the beam undeformed) against the FE model's own free vibration from the same
+ *    physical state, exact in time by superposing all FE modes (u(t) = sum_k phi_k
+ *    phi_k^T M u0 cos(w_k t); nothing shared with the continuum modes but the physics):
+ *    by the closed form and by BDF (20 modes, 40 elements), yp within 1e-6 and wL within
+ *    1e-3 of their maxima (measured 3.9e-8 and 2.9e-5; the tip carries the truncated
+ *    point-load response of the modes beyond the 20 kept).  Projecting lc theta0 instead
+ *    of lc sin(theta0) would be off by theta0^2/6 = 4e-4 in yp. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,6 +141,57 @@ int main(void)
         printf("  rest start: wL %.2e yp %.2e\n", ew, ey);
         CHECK_ABS("rest start: yp matches FE (rel)", ey, 0.0, 1e-3);
         CHECK_ABS("rest start: wL matches FE (rel, high modes ring)", ew, 0.0, 1e-2);
+    }
+
+    /* 4. free swing from an initial angle against the FE free vibration */
+    {
+        const double th0 = 0.05, lc = 5.0;
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, lc, 9.81, 1, 40};
+        fe_beam *fe;
+        CHECK("fe create (free swing)", fe_beam_create(&fp, &fe) == 0);
+        int nd = fe_beam_ndof(fe);
+        double *w = malloc((size_t)nd * sizeof(double)), *V = malloc((size_t)nd * nd * sizeof(double));
+        CHECK("fe all modes", w && V && fe_beam_modes(fe, nd, w, V) == 0);
+        /* u0: the mass displaced by lc sin(th0), the beam undeformed; modal amplitudes
+         * c_k = phi_k^T M u0 = M(:, pend) . phi_k lc sin(th0) */
+        for (int i = 0; i < NT; ++i)
+            wl[i] = yp[i] = 0.0;
+        for (int k = 0; k < nd && w && V; ++k) {
+            const double *phi = V + (size_t)k * nd;
+            double ck = 0.0;
+            for (int r = 0; r < nd; ++r)
+                ck += fe->M[(size_t)fe->pend * nd + r] * phi[r];
+            ck *= lc * sin(th0);
+            for (int i = 0; i < NT; ++i) {
+                double cs = cos(w[k] * t[i]);
+                wl[i] += ck * phi[fe->tip] * cs;
+                yp[i] += ck * phi[fe->pend] * cs;
+            }
+        }
+        free(w);
+        free(V);
+        fe_beam_free(fe);
+        for (int method = 0; method < 2; ++method) {
+            bp_case c = paper_case(0, BP_INIT_COMOVING);
+            c.amplitude_m = 0.0;
+            c.flex_modes = 20;
+            c.initial_angle_rad = th0;
+            if (method) {
+                c.method = BP_METHOD_BDF;
+                c.rtol = 1e-10;
+                c.atol = 1e-14;
+            }
+            double ew, ey;
+            compare(&c, wl, yp, &ew, &ey);
+            printf("  free swing from %g rad (%s): wL %.2e yp %.2e\n", th0,
+                   method ? "BDF" : "closed form", ew, ey);
+            CHECK_ABS(method ? "free swing (BDF): yp matches the FE free vibration (rel)"
+                             : "free swing (closed form): yp matches the FE free vibration (rel)",
+                      ey, 0.0, 1e-6);
+            CHECK_ABS(method ? "free swing (BDF): wL matches the FE free vibration (rel)"
+                             : "free swing (closed form): wL matches the FE free vibration (rel)",
+                      ew, 0.0, 1e-3);
+        }
     }
     return bp_check_end();
 }

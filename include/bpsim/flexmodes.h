@@ -65,6 +65,13 @@ bp_flexmodes *bp_flexmodes_ref(bp_flexmodes *m);
 /* d^k psi_j / dx^k at x (m), k = 0..3, j = 0..n-1 (units 1/m^k). */
 double bp_flexmodes_psi(const bp_flexmodes *m, int j, double x_m, int k);
 
+/* An initial swing in the modes: the pendulum mass (mass_kg) displaced by dX_m and moving
+ * at dXd_m_s relative to the undeformed, resting beam, projected with the modes' mass
+ * orthogonality (Eq. 7): a_j(0) = mp Y_j dX / N_jj, a_j'(0) = mp Y_j dXd / N_jj.  a0 and
+ * ad0 have m->n entries.  Returns 0, or -1 when the set has no pendulum. */
+int bp_flexmodes_swing_state(const bp_flexmodes *m, double mass_kg, double dX_m,
+                             double dXd_m_s, double *a0, double *ad0);
+
 /* 4x4 form of Eq. (5) in the real basis {cos bx, sin bx, cosh bx, sinh bx}, columns 3-4
  * scaled by 1/cosh k: determinant (LAPACKE_dgetrf) and unit null vector (LAPACKE_dgesvd,
  * coefficients of that basis).  Returns 0 or the LAPACK info. */

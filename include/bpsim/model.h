@@ -74,6 +74,11 @@ int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, c
                            size_t errlen);
 /* The paper's delayed cable coupling (delayed.c). */
 int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
+/* The flexural block's initial state (comoving / rest, plus model.initial_angle_rad and
+ * initial_rate_rad_s) in y0, and N_bj/N_jj in nb_over_njj; shared by the linear and
+ * delayed models (linear.c).  Returns 0 or -1 (no memory, or a swing without pendulum). */
+int bp_linear_initial_state(const bp_case *c, const bp_flexmodes *modes, double *nb_over_njj,
+                            double fd0, const bp_layout *lay, double *y0);
 int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
                              size_t errlen);
 
