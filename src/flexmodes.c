@@ -242,6 +242,13 @@ int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out)
         if (!isfinite(m->mu_r))
             k = bp_cantilever_root(j + 1);     /* exact, no round trip through w~ */
         double b = k / L;
+        /* extreme (in-range) inputs can push k = beta lb or beta out of what the shape
+         * sampling and quadrature below can take (k is ~ 3 j for real beams; a 1e-300 m
+         * beam gave beta = inf, and (int) of an infinite sample count is undefined) */
+        if (!(k > 0.0 && k < 1e6) || !(b > 0.0 && isfinite(b))) {
+            bp_flexmodes_free(m);
+            return -1;
+        }
         m->kappa[j] = k;
         m->omega_rad_s[j] = b * b * sqrt(EI / mb);
         m->w_tilde[j] = m->omega_rad_s[j] / m->omega_o_rad_s;

@@ -88,6 +88,8 @@ static const bp_fuzz_param bp_fuzz_params[] = {
     {"model.paper_nb", P_BOOL, 0, 1, NULL, NULL},
     {"model.swing_amplitude_rad", P_LIN, 0, 3.2, NULL, bp_fuzz_sp_swing},
     {"model.delay_s", P_LIN, 0, 1e3, NULL, NULL},
+    {"model.initial_angle_rad", P_LIN, -3.1415, 3.1415, NULL, bp_fuzz_sp_swing},
+    {"model.initial_rate_rad_s", P_LIN, -1e3, 1e3, NULL, bp_fuzz_sp_swing},
     {"solver.rtol", P_LOG, 1e-14, 1, NULL, bp_fuzz_sp_rtol},
     {"solver.atol", P_LOG, 1e-300, 1, NULL, bp_fuzz_sp_tiny},
     {"solver.max_step_s", P_LOG, 1e-6, 1, NULL, bp_fuzz_sp_step},
@@ -304,7 +306,7 @@ static long bp_fuzz_step_cap(const bp_case *c, const bp_model *m)
     const bp_jacpattern *jp = m->ode.pattern;
     double n = jp ? jp->n : 1.0, nnz = jp ? jp->nnz : 1.0;
     int dense_ls = c->linear_solver == BP_LS_DENSE ||
-                   (c->linear_solver == BP_LS_AUTO && n <= BP_AUTO_DENSE_MAX);
+                   (c->linear_solver == BP_LS_AUTO && jp && !bp_solver_auto_klu(jp));
     double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
     double segments = ceil(c->t_end_s / c->dt_s) + 2.0 + m->n_breaks;
     double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
