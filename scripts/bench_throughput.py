@@ -55,6 +55,15 @@ def busy_cores(seconds=1.0):
     return (os.cpu_count() or 1) * (1.0 - (i1 - i0) / tot) if tot > 0 else math.nan
 
 
+def write_report(path, md):
+    """Write a markdown report atomically (temporary name, then rename) and print it."""
+    with open(path + ".tmp", "w") as f:
+        f.write(md + "\n")
+    os.replace(path + ".tmp", path)
+    print("\n" + md)
+    log(f"wrote {path}")
+
+
 def rows_without_wall(path):
     with open(path) as f:
         return [line.rstrip("\n").rsplit(",", 1)[0] for line in f]
@@ -231,13 +240,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     for sec, fn in (("sweep", sec_sweep), ("crossover", sec_crossover)):
         if args.section in (sec, "all"):
-            md = fn(args)
-            path = os.path.join(args.out, f"{sec}.md")
-            with open(path + ".tmp", "w") as f:
-                f.write(md + "\n")
-            os.replace(path + ".tmp", path)
-            print("\n" + md)
-            log(f"wrote {path}")
+            write_report(os.path.join(args.out, f"{sec}.md"), fn(args))
 
 
 if __name__ == "__main__":

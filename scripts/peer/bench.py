@@ -488,7 +488,7 @@ def load_sweep(out):
 
 # one measure of the other processes' load for both bench scripts
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from bench_throughput import busy_cores as others_busy_cores  # noqa: E402
+from bench_throughput import busy_cores as others_busy_cores, write_report  # noqa: E402
 
 
 def machine_info(bpsim):
@@ -806,7 +806,7 @@ def main():
             j = json.load(f)
         md = report(args, j["info"], *[j[k] for k in ("s1", "s2", "s3", "s4", "s4b", "s5", "s6")],
                     j["have_coupled"], j["have_sweep"], j["t_fig8"])
-        write_report(args.out, md)
+        write_report(os.path.join(args.out, "bench.md"), md)
         return
     R = Runner(args.bpsim, args.floors, args.out)
     info = machine_info(args.bpsim)
@@ -840,16 +840,7 @@ def main():
                    "t_fig8": t_fig8}, f, default=lambda o: float(o) if isinstance(o, np.floating)
                   else str(o))
     md = report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8)
-    write_report(args.out, md)
-
-
-def write_report(out, md):
-    path = os.path.join(out, "bench.md")
-    with open(path + ".tmp", "w") as f:
-        f.write(md + "\n")
-    os.replace(path + ".tmp", path)
-    print("\n" + md)
-    log(f"wrote {path}")
+    write_report(os.path.join(args.out, "bench.md"), md)
 
 
 if __name__ == "__main__":
