@@ -307,7 +307,9 @@ static long bp_fuzz_step_cap(const bp_case *c, const bp_model *m)
     double n = jp ? jp->n : 1.0, nnz = jp ? jp->nnz : 1.0;
     int dense_ls = c->linear_solver == BP_LS_DENSE ||
                    (c->linear_solver == BP_LS_AUTO && jp && !bp_solver_auto_klu(jp));
-    double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 50.0 * n;
+    /* + the per-state work of a step (RHS, Jacobian, vector operations under ASan): a
+     * 10000-segment chain measured 30 ms per step, 6x the factorisation estimate */
+    double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 500.0 * n;
     double segments = ceil(c->t_end_s / c->dt_s) + 2.0 + m->n_breaks;
     double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
     return cap < 3.0 ? 3 : cap > 1e9 ? 1000000000L : (long)cap;
