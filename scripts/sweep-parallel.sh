@@ -21,12 +21,8 @@
 # BPSIM names the bpsim binary (default: bpsim on PATH, else build/bpsim next to scripts/).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
-if [ -z "${BPSIM:-}" ]; then
-  if command -v bpsim >/dev/null 2>&1; then BPSIM=$(command -v bpsim)
-  else BPSIM="$here/../build/bpsim"; fi
-fi
-case $BPSIM in /*) ;; *) BPSIM="$(pwd)/$BPSIM" ;; esac
-[ -x "$BPSIM" ] || { echo "sweep-parallel: bpsim not found at $BPSIM (make, or set BPSIM)" >&2; exit 2; }
+me=sweep-parallel
+. "$here/find-bpsim.sh"
 command -v parallel >/dev/null 2>&1 || {
   echo "sweep-parallel: GNU parallel not found: apt-get install parallel" >&2; exit 2; }
 

@@ -16,12 +16,8 @@
 # BPSIM names the bpsim binary (default: bpsim on PATH, else build/bpsim next to scripts/).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
-if [ -z "${BPSIM:-}" ]; then
-  if command -v bpsim >/dev/null 2>&1; then BPSIM=$(command -v bpsim)
-  else BPSIM="$here/../build/bpsim"; fi
-fi
-case $BPSIM in /*) ;; *) BPSIM="$(pwd)/$BPSIM" ;; esac
-[ -x "$BPSIM" ] || { echo "sweep-slurm: bpsim not found at $BPSIM (make, or set BPSIM)" >&2; exit 2; }
+me=sweep-slurm
+. "$here/find-bpsim.sh"
 
 shards=""; cpus=1; time_limit=""; partition=""; account=""; dry=""
 while [ $# -gt 0 ]; do

@@ -890,6 +890,17 @@ static int rk_reference(rk_ref *R, int K, double t_end)
     return 0;
 }
 
+/* max |y - reference| over n_out output points (every 150th RK4 step of the fine
+ * reference, K = 200) and both states */
+static double max_err_vs_ref(const rk_ref *fine, const double *y_out, int n_out)
+{
+    double e = 0.0;
+    for (int i = 0; i < n_out; ++i)
+        for (int j = 0; j < 2; ++j)
+            e = fmax(e, fabs(y_out[2 * i + j] - fine->y[2 * (i * 150) + j]));
+    return e;
+}
+
 static void test_two_delays(void)
 {
     printf("(d) two delays 1/3, 1/5 (2 states) against a fixed-step RK4 reference on [0, 10]\n");
@@ -944,12 +955,7 @@ static void test_two_delays(void)
             dde_ctx c = {.m = 2, .problem = 'd', .tau = {1.0 / 3.0, 1.0 / 5.0}};
             double y0[2] = {1.0, 0.5};
             dde_run r = run_problem(&c, init_d, &ro, NOUT, t_out, y_out, y0);
-            double e = 0.0;
-            for (int i = 0; i < NOUT; ++i)
-                for (int j = 0; j < 2; ++j)
-                    e = fmax(e, fabs(y_out[2 * i + j] - fine.y[2 * (i * 150) + j]));
-            if (r.rc)
-                e = INFINITY;
+            double e = r.rc ? INFINITY : max_err_vs_ref(&fine, y_out, NOUT);
             printf("     %-5s rtol %.0e: max err %.2e (%.1f rtol max|y|), %ld steps, "
                    "%ld breaks, %.1f ms\n", mname(methods[mi]), rtol, e, e / rtol / scale,
                    r.st.steps, r.st.breaks_hit, 1e3 * r.wall_s);
@@ -978,12 +984,7 @@ static void test_two_delays(void)
         dde_ctx c = {.m = 2, .problem = 'd', .tau = {1.0 / 3.0, 1.0 / 5.0}, .sum_diff = 1};
         double y0[2] = {1.0, 0.5};
         dde_run r = run_problem(&c, init_d_sum_diff, &ro, NOUT, t_out, y_out, y0);
-        double e = 0.0;
-        for (int i = 0; i < NOUT; ++i)
-            for (int j = 0; j < 2; ++j)
-                e = fmax(e, fabs(y_out[2 * i + j] - fine.y[2 * (i * 150) + j]));
-        if (r.rc)
-            e = INFINITY;
+        double e = r.rc ? INFINITY : max_err_vs_ref(&fine, y_out, NOUT);
         printf("     bdf   rtol 1e-09 with a store function z = (x+y, x-y): max err %.2e (%.1f "
                "rtol max|y|), %ld steps, %ld check points\n", e, e / ro.rtol / scale,
                r.st.steps, r.st.hist_points);

@@ -8,6 +8,7 @@ import csv
 import json
 import math
 import os
+import sys
 
 import numpy as np
 
@@ -110,6 +111,23 @@ def rel_err(x, ref):
     x, ref = np.asarray(x), np.asarray(ref)
     m = min(len(x), len(ref))
     return float(np.max(np.abs(x[:m] - ref[:m])) / np.max(np.abs(ref[:m])))
+
+
+def peer_main(make_model, ref_name, errors, extra=()):
+    """The command line every peer shares: DIR METHOD RTOL [ATOL] (atol default rtol*1e-4).
+    make_model(summary, DIR) builds the peer; its solve(method, rtol, atol) result is
+    compared with DIR/ref_name/history.csv: errors maps a result key to a history column
+    (printed as err_KEY); extra lists result keys printed as they are.  One JSON line."""
+    d, method, rtol = sys.argv[1], sys.argv[2], float(sys.argv[3])
+    m = make_model(load_json(os.path.join(d, "run", "summary.json")), d)
+    atol = float(sys.argv[4]) if len(sys.argv) > 4 else rtol * 1e-4
+    r = m.solve(method, rtol, atol)
+    ref = load_history(os.path.join(d, ref_name, "history.csv"))
+    out = {"method": method, "rtol": rtol, "atol": atol, "wall_s": r["wall_s"],
+           "nfev": r["nfev"]}
+    out.update({k: r[k] for k in extra})
+    out.update({"err_" + k: rel_err(r[k], ref[col]) for k, col in errors.items()})
+    print(json.dumps(out))
 
 
 def here(*p):

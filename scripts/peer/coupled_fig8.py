@@ -13,7 +13,6 @@ state [b_1, b_1', ..., x, z, x', z'], comoving start.  Implicit methods get the 
 Jacobian.  Outputs wL, yp = x and dQ = Gx - (mp g/lc)(x - wL).
 
     /usr/bin/python3 scripts/peer/coupled_fig8.py DATA_DIR METHOD RTOL [ATOL]"""
-import json
 import math
 import os
 import sys
@@ -134,16 +133,8 @@ class Coupled:
 
 
 def main():
-    d, method, rtol = sys.argv[1], sys.argv[2], float(sys.argv[3])
-    s = common.load_json(os.path.join(d, "run", "summary.json"))
-    m = Coupled(s, os.path.join(d, "modes", "shapes.csv"))
-    atol = float(sys.argv[4]) if len(sys.argv) > 4 else rtol * 1e-4
-    r = m.solve(method, rtol, atol)
-    ref = common.load_history(os.path.join(d, "ref", "history.csv"))
-    print(json.dumps({"method": method, "rtol": rtol, "atol": atol, "wall_s": r["wall_s"],
-                      "nfev": r["nfev"], "err_wL": common.rel_err(r["wL"], ref["wL_m"]),
-                      "err_yp": common.rel_err(r["yp"], ref["yp_m"]),
-                      "err_dQ": common.rel_err(r["dQ"], ref["dQ_N"])}))
+    common.peer_main(lambda s, d: Coupled(s, os.path.join(d, "modes", "shapes.csv")), "ref",
+                     {"wL": "wL_m", "yp": "yp_m", "dQ": "dQ_N"})
 
 
 if __name__ == "__main__":

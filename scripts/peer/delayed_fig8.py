@@ -22,7 +22,6 @@ diagonals + dFc/dv in the cable rows; with Dt = 0 also dP/dy in the flexural row
 
     /usr/bin/python3 scripts/peer/delayed_fig8.py DATA_DIR METHOD RTOL [ATOL]"""
 import bisect
-import json
 import math
 import os
 import sys
@@ -202,17 +201,9 @@ class Delayed:
 
 
 def main():
-    d, method, rtol = sys.argv[1], sys.argv[2], float(sys.argv[3])
-    s = common.load_json(os.path.join(d, "run", "summary.json"))
-    m = Delayed(s, os.path.join(d, "modes", "shapes.csv"),
-                os.path.join(d, "cable", "cable_modes.csv"))
-    atol = float(sys.argv[4]) if len(sys.argv) > 4 else rtol * 1e-4
-    r = m.solve(method, rtol, atol)
-    ref = common.load_history(os.path.join(d, "ref", "history.csv"))
-    print(json.dumps({"method": method, "rtol": rtol, "atol": atol, "wall_s": r["wall_s"],
-                      "nfev": r["nfev"], "steps": r["steps"],
-                      "err_wL": common.rel_err(r["wL"], ref["wL_m"]),
-                      "err_dQ": common.rel_err(r["dQ"], ref["dQ_N"])}))
+    common.peer_main(lambda s, d: Delayed(s, os.path.join(d, "modes", "shapes.csv"),
+                                          os.path.join(d, "cable", "cable_modes.csv")),
+                     "ref", {"wL": "wL_m", "dQ": "dQ_N"}, extra=("steps",))
 
 
 if __name__ == "__main__":

@@ -13,7 +13,6 @@ stops in the paper case (base.duration_s = inf); a finite t_s is refused here.
 
     /usr/bin/python3 scripts/peer/linear_fig4.py DATA_DIR METHOD RTOL [ATOL]
 prints one JSON line (wall time of solve_ivp, nfev, steps, error against DATA_DIR/exact/)."""
-import json
 import math
 import os
 import sys
@@ -87,15 +86,8 @@ class Linear:
 
 
 def main():
-    d, method, rtol = sys.argv[1], sys.argv[2], float(sys.argv[3])
-    s = common.load_json(os.path.join(d, "run", "summary.json"))
-    m = Linear(s, os.path.join(d, "modes", "shapes.csv"))
-    atol = float(sys.argv[4]) if len(sys.argv) > 4 else rtol * 1e-4
-    r = m.solve(method, rtol, atol)
-    ref = common.load_history(os.path.join(d, "exact", "history.csv"))
-    print(json.dumps({"method": method, "rtol": rtol, "atol": atol, "wall_s": r["wall_s"],
-                      "nfev": r["nfev"], "err_wL": common.rel_err(r["wL"], ref["wL_m"]),
-                      "err_yp": common.rel_err(r["yp"], ref["yp_m"])}))
+    common.peer_main(lambda s, d: Linear(s, os.path.join(d, "modes", "shapes.csv")), "exact",
+                     {"wL": "wL_m", "yp": "yp_m"})
 
 
 if __name__ == "__main__":
