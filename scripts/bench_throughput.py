@@ -1,4 +1,4 @@
-"""bench_throughput.py - two sections of `make bench` (scripts/bench.sh; issue 5 §3):
+"""bench_throughput.py - two sections of `make bench` (scripts/bench.sh):
 
   sweep      sweep throughput: points/s of the 1000-point linear kappa_o stiffness sweep
              (cases/stiffness-sweep.ini --vary beam.kappa_o=log:0.5:10:1000 --vary

@@ -1,4 +1,4 @@
-/* axialmodes.c - coupled beam-cable extensional modes (paper Sec. 3.2, DESIGN.md §5).
+/* axialmodes.c - coupled beam-cable extensional modes (paper Sec. 3.2, docs/models.md §5).
  *
  * Problem (Eq. 33 with Fc = 0): EbAb u_b'' = rho_b Ab u_b,tt on (0, lb), u_b(0) = 0;
  * EcAc u_c'' = rho_c Ac u_c,tt on (0, lc); u_b(lb) = u_c(0); EbAb u_b'(lb) = EcAc u_c'(0);
@@ -120,7 +120,7 @@ static int make_ctx(const bp_axial_params *p, axctx *c)
         !finite_pos(p->cable_area_m2) || !finite_pos(p->cable_length_m) ||
         !isfinite(p->mass_kg) || p->mass_kg < 0.0)
         return -1;
-    double Ab = p->bar_mass_per_length_kg_m / p->bar_density_kg_m3;   /* DESIGN.md §1 */
+    double Ab = p->bar_mass_per_length_kg_m / p->bar_density_kg_m3;   /* docs/models.md §1 */
     c->EbAb = p->bar_E_Pa * Ab;
     c->rhoAb = p->bar_mass_per_length_kg_m;
     c->lb = p->bar_length_m;
@@ -394,7 +394,7 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
         m->psi_tip[j] = ptip;
         m->dpsi_tip_1_m[j] = dptip;
 
-        /* N_ejj (Eq. 37 with the mass term at r = lc, DESIGN.md §5), closed-form integrals:
+        /* N_ejj (Eq. 37 with the mass term at r = lc, docs/models.md §5), closed-form integrals:
          * int sin^2 = (l/2)(1 - sin 2th/(2th)), int cos^2 = (l/2)(1 + sin 2th/(2th)),
          * int 2 sin cos = l sin^2 th / th. */
         double omsb = bp_one_minus_sinc(2.0 * thb, 2.0 * ph.sinb * ph.cosb);
@@ -416,7 +416,7 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
                    + C4s * c.lc * c.lc * bp_xsin_minus_omc_over_x2(thc, ph.sinc, omcc);
         m->Nbj_paper_s2[j] = c.rhoAb / c.EbAb * Ib
                            + c.rhoAc * (c.lb / c.EbAb * Ic0 + Ic1 / c.EcAc);
-        /* Corrected N_ebj (DESIGN.md §5): + mp u_cs(lc) psi_ec(lc).  Integrating by parts
+        /* Corrected N_ebj (docs/models.md §5): + mp u_cs(lc) psi_ec(lc).  Integrating by parts
          * over bar and cable (the shape satisfies both ODEs and both junction conditions
          * exactly by construction) the whole sum equals
          *     w^2 N_ebj = psi_ec(lc) - u_cs(lc) R,   R = EcAc psi_ec'(lc) - mp w^2 psi_ec(lc),

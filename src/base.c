@@ -1,4 +1,4 @@
-/* base.c - prescribed base motion, paper Eq. (20) with Eq. (20c) corrected (DESIGN.md §3):
+/* base.c - prescribed base motion, paper Eq. (20) with Eq. (20c) corrected (docs/models.md §3):
  * f'' = a e^(-z t)[(z^2 - w^2) sin wt - 2 z w cos wt]. */
 #include "bpsim/base.h"
 

@@ -1,11 +1,11 @@
-/* cablemodes.c - extensional modes of the cable with a tip mass (paper Sec. 3.1, DESIGN.md §4).
+/* cablemodes.c - extensional modes of the cable with a tip mass (paper Sec. 3.1, docs/models.md §4).
  *
  * Derivation (Eq. 21 with Fc = 0).  EcAc u'' = rho_c Ac u_tt on 0 < r < lc, u(0) = 0 and
  * EcAc u'(lc) + mp u_tt(lc) = 0.  With u = sin(k r) e^{i w t}, w = k c, c^2 = Ec/rho_c the tip
  * condition reads EcAc k cos(k lc) = mp k^2 c^2 sin(k lc), i.e. (divide by EcAc k / lc and use
  * EcAc/c^2 = rho_c Ac)
  *
- *     x tan x = gamma,   x = k lc,   gamma = rho_c Ac lc / mp                (DESIGN.md §4)
+ *     x tan x = gamma,   x = k lc,   gamma = rho_c Ac lc / mp                (docs/models.md §4)
  *
  * (Eq. 23 as printed mixes a stiffness/mass ratio with w^2 and is not dimensionally right.)
  * x tan x increases monotonically from 0 to +inf on every branch ((j-1) pi, (j-1/2) pi) and
@@ -174,7 +174,7 @@ int bp_cablemodes_create(const bp_cable_params *p, int n, bp_cablemodes **out)
         /* Printed projection (Eq. 26): rho_c Ac int_0^lc (r/EcAc) sin(kr) dr
          * = (rho_c Ac / EcAc)(sin x - x cos x)/k^2 = (sin x - x cos x)/w^2. */
         m->Nbj_paper_s2[j] = rhoA * lc * lc / EA * bp_sin_minus_xcos_over_x2(x, sx, cx);
-        /* Corrected projection (DESIGN.md §4): add mp u_cs(lc) psi(lc).  Integrating by parts
+        /* Corrected projection (docs/models.md §4): add mp u_cs(lc) psi(lc).  Integrating by parts
          * (EcAc psi'' = -w^2 rho_c Ac psi, psi(0) = 0, EcAc u_cs' = 1) gives the same sum as
          *     w^2 N_cbj = psi(lc) - u_cs(lc) R,   R = EcAc psi'(lc) - mp w^2 psi(lc),
          * R being the residual of the tip condition (zero at an exact root).  This form is

@@ -82,7 +82,7 @@ static const key_def keys[] = {
      "cable extensional modes kept"},
     {"cable", "paper_projection", K_BOOL, F(paper_projection), 0, RANGE(0, 1), NULL, "-",
      "true: the printed Eq. (26) projection without the mass term (reproduces the paper's "
-     "artefact, DESIGN.md §4)"},
+     "artefact, docs/models.md §4)"},
     {"cable", "model", K_ENUM, F(cable_model), 0, RANGE(0, 2), cable_model_names, "-",
      "cable level of the coupled model: rigid | spring | distributed"},
     {"cable", "segments", K_INT, F(segments), 0, RANGE(1, 10000), NULL, "-",
@@ -202,11 +202,11 @@ void bp_case_defaults(bp_case *c)
     c->g_m_s2 = 9.81;
     c->enabled = 1;
     c->EA_N = c->cable_density_kg_m3 = NAN;
-    c->area_m2 = 7.0686e-6;          /* 3 mm cord, DESIGN.md §1 (assumed) */
+    c->area_m2 = 7.0686e-6;          /* 3 mm cord, docs/models.md §1 (assumed) */
     c->cable_modes = 25;
     c->cable_model = BP_CABLE_SPRING;
     c->segments = 20;
-    c->axial_E_Pa = 2.0e11;          /* steel, DESIGN.md §1 (assumed) */
+    c->axial_E_Pa = 2.0e11;          /* steel, docs/models.md §1 (assumed) */
     c->axial_density_kg_m3 = 7850.0;
     c->axial_modes = 20;
     c->amplitude_m = c->frequency_hz = NAN;

@@ -1,4 +1,4 @@
-/* coupled.c - `[model] type = coupled`, the fully coupled nonlinear model (DESIGN.md §7;
+/* coupled.c - `[model] type = coupled`, the fully coupled nonlinear model (docs/models.md §7;
  * equations numbered as in docs/coupled-model.md).
  *
  * Beam: lone-cantilever modes, w = f + sum a_j psi_j, integrated in the displacement form

@@ -1,5 +1,5 @@
 /* delayed.c - `[model] type = delayed`: the paper's time-delayed cable coupling (paper
- * Eqs. 30b-32, DESIGN.md §6) on one CVODE state vector.
+ * Eqs. 30b-32, docs/models.md §6) on one CVODE state vector.
  *
  * Blocks (layout.h): FLEX, the linear beam-pendulum modes driven by the base (as linear.c)
  * plus the pivot load P(t) at the beam tip; CABLE, the cable + tip-mass modes driven by the

@@ -1,4 +1,4 @@
-/* flexmodes.c - beam-pendulum flexural eigenset (DESIGN.md §2).
+/* flexmodes.c - beam-pendulum flexural eigenset (docs/models.md §2).
  *
  * A linear pendulum (mass mp, length lc) hung from the tip of a cantilever acts, for
  * harmonic motion at w~ = omega/omega_o, as a tip mass mp/(1 - w~^2).  With
@@ -317,7 +317,7 @@ int bp_flex_det4(double w_tilde, double kappa_o, double mu_r, double *det, doubl
 {
     /* Unknowns: coefficients of {cos u, sin u, cosh u/cosh k, sinh u/cosh k}, u = b x.
      * Rows (derivatives scaled by b^-n): w(0) = 0; w'(0) = 0; w''(lb) = 0;
-     * (1 - w~^2) w'''(lb) + (k/mu_r) w(lb) = 0 (tip shear with the pendulum, DESIGN §2). */
+     * (1 - w~^2) w'''(lb) + (k/mu_r) w(lb) = 0 (tip shear with the pendulum, docs/models.md §2). */
     double k = kappa_o * sqrt(w_tilde), ch = cosh(k);
     double c = cos(k), s = sin(k), hc = 1.0, hs = tanh(k);   /* cosh k/ch, sinh k/ch */
     double a = 1.0 - w_tilde * w_tilde, r = isfinite(mu_r) ? k / mu_r : 0.0;

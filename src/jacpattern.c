@@ -1,4 +1,4 @@
-/* jacpattern.c - slot-declared sparsity pattern compressed to CSC (DESIGN.md §8). */
+/* jacpattern.c - slot-declared sparsity pattern compressed to CSC (docs/models.md §8). */
 #include "bpsim/jacpattern.h"
 
 #include <stdlib.h>

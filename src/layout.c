@@ -1,4 +1,4 @@
-/* layout.c - state-vector layout (DESIGN.md §8). */
+/* layout.c - state-vector layout (docs/models.md §8). */
 #include "bpsim/layout.h"
 
 int bp_layout_init(bp_layout *L, int flex_modes, int cable_modes, int axial_modes,

@@ -1,4 +1,4 @@
-/* linear.c - the linear base-excited beam-pendulum (DESIGN.md §2-3, paper Eqs. 10-20).
+/* linear.c - the linear base-excited beam-pendulum (docs/models.md §2-3, paper Eqs. 10-20).
  *
  * Static-dynamic superposition: w(x,t) = f(t) + sum_j a_j(t) psi_j(x) and, for the
  * pendulum mass, yp = f + sum_j a_j Y_j (the static solution translates beam AND mass
@@ -6,7 +6,7 @@
  *
  *     a_j'' + 2 zeta w_j a_j' + w_j^2 a_j = -(N_bj/N_jj) f''(t).
  *
- * CVODE integrates the displacement form b_j = a_j + (N_bj/N_jj) f (DESIGN.md §4), which
+ * CVODE integrates the displacement form b_j = a_j + (N_bj/N_jj) f (docs/models.md §4), which
  * needs only f and f' and is continuous through the stop of the base at t_s:
  *
  *     b_j'' + 2 zeta w_j b_j' + w_j^2 b_j = (N_bj/N_jj)(w_j^2 f + 2 zeta w_j f').
@@ -24,7 +24,7 @@
 #include "bpsim/modalblock.h"
 #include "bpsim/model.h"
 
-/* The flexural block's initial state b_j(0), b_j'(0) (DESIGN.md §3), shared with the
+/* The flexural block's initial state b_j(0), b_j'(0) (docs/models.md §3), shared with the
  * delayed model: the base state (comoving: a_j = a_j' = 0, so b_j'(0) = N~_j f'(0); rest:
  * b_j = b_j' = 0), plus an initial swing (model.initial_angle_rad / initial_rate_rad_s):
  * the mass displaced by lc sin(theta0) and moving at lc cos(theta0) theta0' relative to the

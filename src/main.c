@@ -298,7 +298,7 @@ static int need_cable(const bp_case *c)
     return EXIT_BADINPUT;
 }
 
-/* bpsim modes CASE --cable: the cable + tip-mass eigenset (DESIGN.md §4). */
+/* bpsim modes CASE --cable: the cable + tip-mass eigenset (docs/models.md §4). */
 static int cmd_modes_cable(const cli_args *a, const bp_case *c)
 {
     if (need_cable(c))
@@ -329,7 +329,7 @@ static int cmd_modes_cable(const cli_args *a, const bp_case *c)
     return rc;
 }
 
-/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset (DESIGN.md §5). */
+/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset (docs/models.md §5). */
 static int cmd_modes_axial(const cli_args *a, const bp_case *c)
 {
     if (need_cable(c))

@@ -5,7 +5,7 @@
  * Jacobian -> loop -> statistics -> free, with every call checked by check_flag().
  * The model writes its Jacobian once per slot of its bp_jacpattern; jac_adapter scatters
  * the slots into a SUNDenseMatrix or into the CSC arrays of a SUNSparseMatrix for KLU
- * (AMD ordering, whole pattern rewritten on every call, DESIGN.md §8). */
+ * (AMD ordering, whole pattern rewritten on every call, docs/models.md §8). */
 #include "bpsim/solver.h"
 
 #include <cvode/cvode.h>
@@ -85,7 +85,7 @@ static void quiet_errors(int code, const char *module, const char *function, cha
 /* A non-finite derivative is reported to CVODE as an unrecoverable RHS failure.  BDF with
  * Newton stops at once; CVODE's fixed-point path (Adams) treats a failed evaluation inside
  * the nonlinear iteration as a convergence failure instead, shrinks the step and creeps
- * towards the singular time with ever smaller steps until max_steps runs out (bug J).
+ * towards the singular time with ever smaller steps until max_steps runs out.
  * The breaker: after BP_NONFINITE_TRIP non-finite evaluations without one finite
  * evaluation at or beyond the earliest of them (i.e. the solver never got past it), every
  * later evaluation fails too, so the next step fails its MXNCF retries and CVODE returns

@@ -1,5 +1,5 @@
 /* swingmodels.c - the two axial subsystems driven by a prescribed pendulum swing
- * (paper Secs. 3.1-3.2, Figs. 7 and 9; DESIGN.md §4-5): `[model] type = cable` (cable
+ * (paper Secs. 3.1-3.2, Figs. 7 and 9; docs/models.md §4-5): `[model] type = cable` (cable
  * fixed at the pivot, tip mass mp) and `type = axial` (clamped beam in extension joined to
  * the cable and the mass).  Both are one modal block driven by the centrifugal force Fc at
  * the mass, integrated in displacement form (no Fc'' anywhere):

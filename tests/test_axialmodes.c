@@ -21,7 +21,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* DESIGN.md §1 parameters */
+/* docs/models.md §1 parameters */
 #define EB     2.0e11
 #define RHO_B  7850.0
 #define MB     0.7
@@ -63,7 +63,7 @@ static fe_bar_chain fe_make(double mp, int nb, int nc)
 
 /* ---------------------------------------------------------------- root accuracy ------- */
 /* Tip residual R(w) = EcAc psi_c'(lc) - mp w^2 psi_c(lc) of the unnormalised shape of
- * DESIGN.md §5 (C1 = 1, C4 = sin(kb lb), C3 = beta cos(kb lb)), which satisfies the ODEs, the
+ * docs/models.md §5 (C1 = 1, C4 = sin(kb lb), C3 = beta cos(kb lb)), which satisfies the ODEs, the
  * clamp and both junction conditions identically: R(w) = 0 is the frequency equation.
  * Evaluated in long double from the definitions, independently of the library. */
 static long double tip_residual_ld(const bp_axial_params *p, long double w)
@@ -221,7 +221,7 @@ static void test_integrals(double mp, int n)
     quad_composite(LB, Pb, xb, wb);
     quad_composite(LC, Pc, rc, wc);
     double rAb = MB, rAc = RHO_C * AREA_C, EAb = m->bar_EA_N;
-    /* shapes evaluated from their definition (DESIGN.md §5) and the stored coefficients */
+    /* shapes evaluated from their definition (docs/models.md §5) and the stored coefficients */
     for (int j = 0; j < n; j++) {
         for (int q = 0; q < Qb; q++) pb[j * Qb + q] = m->C1[j] * sin(m->kb_rad_m[j] * xb[q]);
         for (int q = 0; q < Qc; q++)
@@ -274,7 +274,7 @@ static void test_integrals(double mp, int n)
                scale = sa + fabs(mass);
         eNp = fmax(eNp, fabs(m->Nbj_paper_s2[i] - sp) / sa);
         eNb = fmax(eNb, fabs(m->Nbj_corrected_s2[i] - corr) / scale);
-        /* integrating by parts, exactly: w^2 N_ebj = psi(lc) - u_cs(lc) R_j (DESIGN.md §5's
+        /* integrating by parts, exactly: w^2 N_ebj = psi(lc) - u_cs(lc) R_j (docs/models.md §5's
          * w^2 N_ebj = psi(lc) at an exact root) */
         double w2 = m->omega_rad_s[i] * m->omega_rad_s[i];
         eid = fmax(eid, fabs(w2 * corr - (tip[i] - u_tip * Rt[i])) / (w2 * scale));

@@ -19,7 +19,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* Paper / DESIGN.md §1 parameters. */
+/* Paper / docs/models.md §1 parameters. */
 #define EA_N  44.5
 #define RHO_C 1100.0
 #define AREA  7.0686e-6

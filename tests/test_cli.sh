@@ -158,16 +158,16 @@ expect 0 "" "compare from model.initial_angle_rad = 0.1: linear, delayed, couple
   "$BPSIM" compare "$cases/coupled-fig8.ini" --set model.initial_angle_rad=0.1 \
   --set solver.t_end_s=0.5 --set output.snapshots_s= -o "$tmp/cmp2"
 
-# the README's case-file key table is exactly what `bpsim keys --markdown` prints
-readme=$(cd "$(dirname "$0")/.." && pwd)/README.md
+# the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
+readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then
   "$BPSIM" keys --markdown > "$tmp/keys.md"
   awk '/^\| key \| meaning \| unit \| default \| allowed \|$/ { on = 1 } on && !/^\|/ { exit } on' \
     "$readme" > "$tmp/readme-keys.md"
-  cmp -s "$tmp/keys.md" "$tmp/readme-keys.md" && ok "README key table = bpsim keys --markdown" ||
-    bad "README key table differs from bpsim keys --markdown: $(diff "$tmp/keys.md" "$tmp/readme-keys.md" | head -5)"
+  cmp -s "$tmp/keys.md" "$tmp/readme-keys.md" && ok "docs/keys.md key table = bpsim keys --markdown" ||
+    bad "docs/keys.md key table differs from bpsim keys --markdown: $(diff "$tmp/keys.md" "$tmp/readme-keys.md" | head -5)"
 else
-  bad "README.md not found next to tests/"
+  bad "docs/keys.md not found beside tests/"
 fi
 
 echo "cli: $n checks, $fail failed"

@@ -1,4 +1,4 @@
-/* test_failures.c - failure handling through the library entry points (issue 6, §3): what
+/* test_failures.c - failure handling through the library entry points: what
  * the command line cannot reach or cannot observe.  tests/test_failures.sh covers the CLI
  * side (exit codes, messages, files left behind, unwritable outputs, signals).
  *
@@ -15,7 +15,7 @@
  *     at a flexural resonance and within two ulps of it: each is computed correctly
  *     (BDF at rtol 1e-10 against the closed form) or refused with a clear message.
  *   - a NaN from the right-hand side stops BDF and Adams at once (< 2000 steps), naming
- *     the time of the first non-finite value (the breaker of solver.c, bug J). */
+ *     the time of the first non-finite value (the breaker of solver.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -99,7 +99,7 @@ static double time_in_message(const char *msg)
 
 /* The NaN runs are given max_steps = 20000 per output interval: with a RHS that returns
  * NaN from t = 0.35 on, CVODE otherwise creeps towards 0.35 with ever smaller steps
- * ("t + h = t") and burns the default 1e8 steps per interval before it gives up (bug J). */
+ * ("t + h = t") and burns the default 1e8 steps per interval before it gives up. */
 static void test_rhs_nan(const char *method, int mode, const char *want_flag,
                          const char *want_hint)
 {

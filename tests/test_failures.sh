@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_failures.sh - failure handling as users meet it (issue 6, §3), beyond test_cli.sh:
+# test_failures.sh - failure handling as users meet it, beyond test_cli.sh:
 #   - solver failures (max_steps too small; a right-hand side that overflows from a
 #     valid-looking case): exit 3 with the CVODE flag, the time reached and a hint, and
 #     the output directory untouched (earlier results kept byte for byte, no temporaries);
@@ -255,7 +255,7 @@ done
 #     so bpsim blocks inside its write; SIGINT and SIGHUP;
 #   - summary.json (the last file, no reader): bpsim blocks in its open, with the
 #     temporaries of history.csv and snapshots.csv already written; SIGTERM.
-# Each must exit 128 + signal, commit nothing and remove every temporary (bug I).
+# Each must exit 128 + signal, commit nothing and remove every temporary.
 wdflt=$dflt; [ "$dflt" = env ] || wdflt="env --default-signal=INT,TERM,HUP"
 for spec in INT:history.csv TERM:summary.json HUP:history.csv; do
   sig=${spec%%:*}; f=${spec#*:}

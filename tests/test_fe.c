@@ -1,7 +1,7 @@
 /* test_fe.c - self-test of the finite-element oracle tests/support/fe_beam.[ch].
  * Every check prints one line with its measured error and tolerance; the exit status is the
  * number of failed checks (capped at 1).  References used here are independent of the FE
- * code: the closed-form cantilever roots, the continuum frequency equation of DESIGN.md §2
+ * code: the closed-form cantilever roots, the continuum frequency equation of docs/models.md §2
  * (solved here by bisection), exact static solutions, the rigid-body limit and, for the
  * Newmark integrator, fe_beam_base_transient_modal: the closed-form solution of the same FE
  * equations by full modal superposition (all ndof modes, exact for the damped-sine base,
@@ -40,7 +40,7 @@ static void require(const char *what, int rc)
 static const double K_CANT[4] = { 1.875104068711961, 4.694091132974175, 7.854757438237613,
                                   10.99554073487547 };
 
-/* The paper's example (DESIGN.md §1). */
+/* The paper's example (docs/models.md §1). */
 static fe_beam_params paper_params(int n_elem)
 {
     fe_beam_params p = { 57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, n_elem };
@@ -48,7 +48,7 @@ static fe_beam_params paper_params(int n_elem)
 }
 static const double AB = 0.01, WB = 2.0 * 3.14159265358979323846 * 0.4, ZB = 0.3;
 
-/* Continuum frequency function of DESIGN.md §2 (divided by cosh k); independent of FE. */
+/* Continuum frequency function of docs/models.md §2 (divided by cosh k); independent of FE. */
 static double freq_fn(double w, double kappa_o, double mu_r)
 {
     const double k = kappa_o * sqrt(w);
@@ -293,7 +293,7 @@ static void test_pendulum(void)
     check("paper case (g=9.81), 3 modes FE vs continuum frequency eqn, rel", e, 1e-8);
     fe_beam_free(fe);
 
-    /* The DESIGN.md values 0.8081, 1.1082, 5.6278 are the roots for kappa_o = 1.98 (the
+    /* The the values of docs/models.md §1 0.8081, 1.1082, 5.6278 are the roots for kappa_o = 1.98 (the
      * paper's quoted kappa_o); with g = 9.81, kappa_o = 1.9665 and they differ by up to
      * 1.4%.  Reproduce them with g chosen so that kappa_o = 1.98 (g = lc EI/mb (1.98/lb)^4). */
     p = paper_params(40);

@@ -4,7 +4,7 @@
  *
  * 1. Frequencies: FE with 120 elements against the closed-form roots, 1e-5 relative
  *    (Hermite cubics converge like h^4; measured errors are ~1e-9).
- * 2. The N_bj question of DESIGN.md §3, decided by the FE transient (paper case, comoving
+ * 2. The N_bj question of docs/models.md §3, decided by the FE transient (paper case, comoving
  *    start, 0-20 s).  Measured on this machine (max over t of |modal - FE| / max|FE|):
  *        corrected N_bj = mb int psi + mp Y_j :  wL 1.9e-5,  yp 6.0e-7
  *        Eq. (16) as printed (mb int psi)     :  wL 1.7e-1,  yp 2.0e-1

@@ -62,7 +62,7 @@ int main(void)
         bp_flexmodes_free(m);
     }
 
-    /* 2. paper Fig. 2 (mu_r = 50, kappa_o = 1.98): 0.8081, 1.1082, 5.6278 (DESIGN.md §2,
+    /* 2. paper Fig. 2 (mu_r = 50, kappa_o = 1.98): 0.8081, 1.1082, 5.6278 (docs/models.md §2,
      * independently by the FE model of test_fe) */
     {
         double w[3];
@@ -113,7 +113,7 @@ int main(void)
 
     /* 4. orthogonality with the pendulum term, Njj, and static completeness:
      * sum_j (N_bj/N_jj) psi_j(x) -> 1 and sum_j (N_bj/N_jj) Y_j -> 1 (the static solution
-     * is the rigid translation of beam AND pendulum, DESIGN.md §3). */
+     * is the rigid translation of beam AND pendulum, docs/models.md §3). */
     {
         bp_flex_params pp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1};
         bp_flexmodes *m;

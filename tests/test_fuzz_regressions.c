@@ -7,7 +7,7 @@
  * - 60 s alarm - fails that input only, and the report names it).  An input whose file
  * name ends in ".pending" reproduces a bug that is reported but not fixed yet: its failure
  * is listed as XFAIL and does not fail the test; when it passes, the test says so (XPASS:
- * drop the suffix to make it a regression test; bug E is undefined behaviour that only a
+ * drop the suffix to make it a regression test; the axial-phase regressions are undefined behaviour that only a
  * sanitizer build detects, so it shows as XPASS in the plain build).  Run from the
  * repository root, or set BP_FUZZ_DIR to the tests/fuzz directory. */
 #define BP_FUZZ_NO_LIBFUZZER 1

@@ -1,5 +1,5 @@
 /* test_history.c - the history buffer (history.c) and the DDE driver loop (dde.c) against
- * exact delay solutions, DESIGN.md §6 / issue 4 section 1.
+ * exact delay solutions, docs/models.md §6.
  *
  * (a) Hermite order by halving the spacing: cubic (value error ratio ~16, slope ~8) and the
  *     default quintic (~64, ~32), uniform and graded nodes; push semantics (jumps,

@@ -1,4 +1,4 @@
-/* test_modecache.c - what a sweep worker reuses between points (issue 5 §3, docs/batch.md
+/* test_modecache.c - what a sweep worker reuses between points (docs/batch.md
  * throughput) changes no result:
  *
  * 1. The mode cache (modecache.h): the same parameters give the same set (a hit, one more

@@ -1,4 +1,4 @@
-/* test_outset.c - the atomic output sets of table.c and their signal handling (bug I):
+/* test_outset.c - the atomic output sets of table.c and their signal handling:
  *
  *   - commit renames every temporary into place, abort removes them all; a rename that
  *     fails (the final name is a non-empty directory) leaves no temporary behind;

@@ -1,11 +1,11 @@
 /* axialmodes.h - coupled extensional modes of the clamped beam (a bar on 0 <= x <= lb) and the
  * elastic cable hung from its tip (0 <= r <= lc) carrying the pendulum mass mp at r = lc
- * (paper Sec. 3.2, DESIGN.md §5): frequencies found with a Wittrick-Williams eigenvalue count
+ * (paper Sec. 3.2, docs/models.md §5): frequencies found with a Wittrick-Williams eigenvalue count
  * (no root can be missed), shapes, generalised masses and static-load projections N_ebj. */
 #ifndef BPSIM_AXIALMODES_H
 #define BPSIM_AXIALMODES_H
 
-/* Physical description (SI).  The bar area is Ab = mb / rho_b (DESIGN.md §1). */
+/* Physical description (SI).  The bar area is Ab = mb / rho_b (docs/models.md §1). */
 typedef struct {
     double bar_E_Pa;                   /* Eb                    (axial.E_Pa)              */
     double bar_density_kg_m3;          /* rho_b                 (axial.density_kg_m3)     */
@@ -22,7 +22,7 @@ typedef struct {
 /* The first n coupled modes, j = 0..n-1, omega ascending.  Mode j:
  *   psi_eb(x) = C1 sin(kb x),  psi_ec(r) = C3 sin(kc r) + C4 cos(kc r),
  *   kb = omega/cb, kc = omega/cc, C4 = C1 sin(kb lb), C3 = C1 beta_e cos(kb lb)
- * (DESIGN.md §5; Eq. 34 swaps the labels of C3 and C4), scaled by C1 > 0 so that
+ * (docs/models.md §5; Eq. 34 swaps the labels of C3 and C4), scaled by C1 > 0 so that
  * max |psi| over bar and cable together is 1.  The sign convention C1 > 0 makes the bar's
  * axial force at the clamp, EbAb psi_eb'(0) = EbAb C1 kb, positive. */
 typedef struct {
@@ -47,7 +47,7 @@ typedef struct {
                                             + mp psi_ec(lc)^2 (Eq. 37, mass at r = lc)  (kg) */
     double *Nbj_corrected_s2;            /* rho_b Ab int u_bs psi_eb + rho_c Ac int u_cs psi_ec
                                             + mp u_cs(lc) psi_ec(lc); = psi_ec(lc)/omega^2
-                                            (DESIGN.md §5)                            (s^2) */
+                                            (docs/models.md §5)                            (s^2) */
     double *Nbj_paper_s2;                /* Eq. (37) as printed, without the mp term  (s^2) */
     double *Nbj_s2;                      /* the one selected by p.paper_projection    (s^2) */
     double *Nbj_over_Njj_m_N;            /* Nbj_s2 / Njj_kg                           (m/N) */

@@ -1,5 +1,5 @@
 /* base.h - the prescribed base motion of paper Eq. (20) with the sign of f'' corrected
- * (DESIGN.md §3): f(t) = a_b exp(-zeta_b t) sin(omega_b t) for 0 <= t < t_s, 0 after. */
+ * (docs/models.md §3): f(t) = a_b exp(-zeta_b t) sin(omega_b t) for 0 <= t < t_s, 0 after. */
 #ifndef BPSIM_BASE_H
 #define BPSIM_BASE_H
 

@@ -1,7 +1,7 @@
 /* cablemodes.h - extensional (axial) modes of the elastic pendulum cable, fixed at the pivot
- * r = 0 and carrying the pendulum mass mp at r = lc (paper Sec. 3.1, DESIGN.md §4): modal
+ * r = 0 and carrying the pendulum mass mp at r = lc (paper Sec. 3.1, docs/models.md §4): modal
  * frequencies, shapes, generalised masses and the static-load projections N_cbj that the
- * displacement-form modal equations (DESIGN.md §4) need.  Pure modal math, no integration. */
+ * displacement-form modal equations (docs/models.md §4) need.  Pure modal math, no integration. */
 #ifndef BPSIM_CABLEMODES_H
 #define BPSIM_CABLEMODES_H
 
@@ -34,7 +34,7 @@ typedef struct {
     double *dpsi_tip_1_m;    /* psi_cj'(lc) = k_j cos(k_j lc)                    (1/m) */
     double *Njj_kg;          /* rho_c Ac int psi^2 + mp psi(lc)^2 (Eq. 26)          (kg) */
     double *Nbj_corrected_s2;/* rho_c Ac int u_cs psi + mp u_cs(lc) psi(lc), u_cs = r/EcAc
-                                (DESIGN.md §4); equals psi(lc)/omega^2     (kg m/N = s^2) */
+                                (docs/models.md §4); equals psi(lc)/omega^2     (kg m/N = s^2) */
     double *Nbj_paper_s2;    /* rho_c Ac int u_cs psi (Eq. 26 as printed)          (s^2) */
     double *Nbj_s2;          /* the one selected by p.paper_projection             (s^2) */
     double *Nbj_over_Njj_m_N;/* N~_cbj = Nbj_s2 / Njj_kg                           (m/N) */

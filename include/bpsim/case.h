@@ -1,7 +1,7 @@
 /* case.h - the bpsim case model: every input parameter, its defaults, the INI parser
  * (libinih), `--set section.key=value` overrides and the validation that turns a case file
  * into a consistent, fully specified problem.  All quantities are SI.  The key names are
- * the public interface (DESIGN.md §1, README "Case-file reference"). */
+ * the public interface (docs/models.md §1, README "Case-file reference"). */
 #ifndef BPSIM_CASE_H
 #define BPSIM_CASE_H
 
@@ -93,7 +93,7 @@ int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err);
 /* Print the error in the one documented format: "file:line: key = value: message". */
 void bp_case_error_print(const bp_case_error *err, FILE *out);
 
-/* Nondimensional groups of DESIGN.md §1 (Eq. 4). */
+/* Nondimensional groups of docs/models.md §1 (Eq. 4). */
 double bp_case_omega_o(const bp_case *c);   /* sqrt(g/lc), rad/s */
 double bp_case_kappa_o(const bp_case *c);
 double bp_case_mu_r(const bp_case *c);

@@ -1,5 +1,5 @@
 /* coupled.h - `[model] type = coupled`: the fully coupled nonlinear beam-pendulum-cable
- * model (DESIGN.md §7, docs/coupled-model.md).  A linear modal beam (lone-cantilever modes,
+ * model (docs/models.md §7, docs/coupled-model.md).  A linear modal beam (lone-cantilever modes,
  * base by static-dynamic superposition) carries at its tip a mass that moves in the vertical
  * plane with exact kinematics and gravity, hung by a rigid, elastic-spring or lumped-mass
  * cable; the cable force loads the beam tip (optionally also the beam's extension).

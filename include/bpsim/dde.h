@@ -3,7 +3,7 @@
  * (history.h), stops exactly on the breaking points t0 + sum_i k_i Dt_i, re-initialisation
  * at the RHS's own discontinuities, output at requested times by CVodeGetDky.
  *
- * Strategy (DESIGN.md §6, issue 4):
+ * Strategy (docs/models.md §6):
  * - Short delays: the step is capped at the smallest positive delay (max_step_s), as RETARD
  *   and DelayDiffEq's constrained mode do, so the RHS at t_n + h reads z(t_n + h - Dt) with
  *   t_n + h - Dt <= t_n: always in the stored past, never an extrapolation, never the

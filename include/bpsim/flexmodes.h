@@ -1,4 +1,4 @@
-/* flexmodes.h - the beam-pendulum flexural eigenset (DESIGN.md §2, paper Eqs. 1-7):
+/* flexmodes.h - the beam-pendulum flexural eigenset (docs/models.md §2, paper Eqs. 1-7):
  * frequencies from the closed-form frequency function, bracketed by interlacing with the
  * cantilever roots so that no root is missed or duplicated; mode shapes in a cancellation-
  * free form; generalised masses N_jj and base projections N_bj; the 4x4 form of Eq. (5)
@@ -30,13 +30,13 @@ typedef struct {
     double *psi_tip;        /* psi_j(lb)                                          */
     double *Y_m;            /* pendulum-mass amplitude yp per unit modal coord    */
     double *Njj_kg;         /* mb int psi^2 + mp Y^2 (Eq. 7)                       */
-    double *Nbj_kg;         /* mb int psi + mp Y   (DESIGN.md §3, corrected)      */
+    double *Nbj_kg;         /* mb int psi + mp Y   (docs/models.md §3, corrected)      */
     double *Nbj_paper_kg;   /* mb int psi          (Eq. 16 as printed)            */
     int refs;               /* references: 1 when created, + bp_flexmodes_ref;
                                bp_flexmodes_free drops one (modecache.h)          */
 } bp_flexmodes;
 
-/* Frequency function of DESIGN.md §2 divided by cosh k:
+/* Frequency function of docs/models.md §2 divided by cosh k:
  * g(w) = (1 - w^2)(1/cosh k + cos k) + (k/mu_r)(cos k tanh k - sin k), k = kappa_o sqrt(w).
  * `mu_r = INFINITY` (or pendulum absent) gives the cantilever function 1/cosh k + cos k. */
 double bp_flex_freq_fn(double w_tilde, double kappa_o, double mu_r);

@@ -1,6 +1,6 @@
 /* history.h - the past of the delayed quantities z(t) (e.g. the lateral pivot force dQ, in N)
  * for a delay-differential RHS that needs z(t - Dt): a ring of accepted CVODE steps (t_k,
- * z(t_k), z'(t_k)) read back by Hermite interpolation, DESIGN.md §6 / issue 4.
+ * z(t_k), z'(t_k)) read back by Hermite interpolation, docs/models.md §6.
  *
  * Interpolation (bp_history_set_order):
  * - 5 (default): on [t_k, t_k+1] the quintic matching z and z' at t_k, t_k+1 and t_k-1

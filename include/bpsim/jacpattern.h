@@ -1,6 +1,6 @@
 /* jacpattern.h - a fixed sparsity pattern for a model's Jacobian, declared entry by entry
  * (slots) and compressed once to CSC for KLU; the same slot values fill a dense matrix,
- * so each model writes one analytic Jacobian for both linear solvers (DESIGN.md §8). */
+ * so each model writes one analytic Jacobian for both linear solvers (docs/models.md §8). */
 #ifndef BPSIM_JACPATTERN_H
 #define BPSIM_JACPATTERN_H
 
@@ -18,7 +18,7 @@ typedef struct {
 int bp_jacpattern_init(bp_jacpattern *p, int n);
 /* Declare entry (row, col); returns its slot index (>= 0) or -1 on no memory. */
 int bp_jacpattern_add(bp_jacpattern *p, int row, int col);
-/* Add the explicit diagonal (KLU wants it stored, DESIGN.md §8) and compress. */
+/* Add the explicit diagonal (KLU wants it stored, docs/models.md §8) and compress. */
 int bp_jacpattern_finalize(bp_jacpattern *p);
 void bp_jacpattern_free(bp_jacpattern *p);
 

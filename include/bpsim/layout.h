@@ -1,4 +1,4 @@
-/* layout.h - the one state-vector layout shared by every bpsim model (DESIGN.md §8).
+/* layout.h - the one state-vector layout shared by every bpsim model (docs/models.md §8).
  * Each block of modal oscillators stores (q_j, dq_j/dt) interleaved, so the Jacobian is
  * 2x2 block-diagonal per mode plus a few coupling rows and columns (an arrow). */
 #ifndef BPSIM_LAYOUT_H

@@ -1,5 +1,5 @@
 /* modalblock.h - one block of uncoupled modal oscillators in displacement form, driven by a
- * scalar load s(t) through the static-dynamic superposition (DESIGN.md §3-5).  The flexural
+ * scalar load s(t) through the static-dynamic superposition (docs/models.md §3-5).  The flexural
  * (s = base motion f), cable and extensional (s = centrifugal force Fc) blocks are all this:
  *     b_j'' + 2 zeta w_j b_j' + w_j^2 b_j = N~_j (w_j^2 s + 2 zeta w_j s'),
  * with outputs from the static correction a_j = b_j - N~_j s (mode-acceleration form). */

@@ -2,7 +2,7 @@
 measured in the same run, each timing is the best of >= 3 interleaved repetitions (the
 machine is shared and noisy), and every result lands in OUT/bench.md and on stdout.
 
-Sections (issue 6 §4, issue 4 §5, issue 5 §3):
+Sections:
   1  linear paper case: CVODE (the default BDF) against the exact closed form at the same
      output points: speed ratio and the error CVODE achieves;
   2  bpsim against the minimal CVODE drivers of tests/bench/ (the floor) at the same
@@ -581,7 +581,7 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
         w("| sweep throughput -j 1 / -j 2 | no sweep.json from scripts/bench_throughput.py | MISSING |")
     for r in s2:
         if "Fig. 8" in r["name"] and "Dt = 0" not in r["name"]:
-            w(f"| issue 4 §5: {r['name']}, full 20 s, well under a second | "
+            w(f"| {r['name']}, full 20 s, well under a second | "
               f"{fmt_t(r['bpsim']['wall_time_s'])} ({r['bpsim']['solver']['steps']} steps) | "
               f"{'PASS' if r['bpsim']['wall_time_s'] < 0.5 else 'MISS' if r['bpsim']['wall_time_s'] >= 1 else 'PASS (< 1 s, not well under)'} |")
     w("")

@@ -1,5 +1,5 @@
 /* ls_crossover.c - make bench: where the dense linear solver beats KLU, as a function of
- * the size n and the density of the Jacobian (issue 5 §3; the table next to
+ * the size n and the density of the Jacobian (docs/bench.md; the table next to
  * BP_AUTO_DENSE_MAX in include/bpsim/solver.h).  Each point integrates a synthetic linear stiff ODE y' = J y with
  * bp_solver (BDF, rtol 1e-6) twice, dense and KLU, and reports the best of R wall times.
  *

@@ -439,7 +439,7 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
         bp_fuzz_apply(&c, "output.dt_s", v);
     }
     if (c.type == BP_MODEL_DELAYED) {
-        /* the DDE driver does not apply solver.max_steps (bug F of the report): bound the
+        /* the DDE driver does not apply solver.max_steps: bound the
          * work through the span, the size and the step size instead (relax once fixed) */
         if (c.t_end_s > 0.005) {
             bp_fuzz_apply(&c, "solver.t_end_s", "0.005");
@@ -497,7 +497,7 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
             bp_fuzz_fail("solver failure without the time reached or a hint: %s", msg);
         /* flags that mean bpsim drove CVODE wrongly, whatever the parameters: a segment
          * too short to integrate (a breakpoint within round-off of an output time) */
-        const char *skip = getenv("BP_FUZZ_SKIP");   /* e.g. "A": fuzz past bug A */
+        const char *skip = getenv("BP_FUZZ_SKIP");   /* e.g. "A": skip the regressions named A-* */
         if ((!skip || !strchr(skip, 'A')) &&
             (strstr(msg, "CV_TOO_CLOSE") ||
              (strstr(msg, "CV_ILL_INPUT") && bp_fuzz_negligible_segment(msg, c.t_end_s))))

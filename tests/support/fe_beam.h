@@ -1,5 +1,5 @@
 /* fe_beam.h - TEST SUPPORT: an independent finite-element model of the vertical cantilever
- * with a linear pendulum hung from its tip (DESIGN.md §2-3), used as an oracle for the
+ * with a linear pendulum hung from its tip (docs/models.md §2-3), used as an oracle for the
  * modal code.  Nothing here uses the modal eigenset of src/: the beam is discretised with
  * Hermite cubic Euler-Bernoulli elements (consistent mass), the eigenproblem is solved by
  * LAPACKE_dsygv and the base-excited transient is integrated by Newmark's average-
@@ -63,7 +63,7 @@ int fe_beam_modes(const fe_beam *fe, int n, double *omega_rad_s, double *vecs);
  * sin(omega_b t) for all t >= 0 (no cut-off duration).  Relative coordinates
  * u = u_abs - f(t) r give M u'' + K u = -Mr f''(t) (C = 0), with the exact
  *     f''(t) = a_b e^{-zeta t} [(zeta^2 - omega_b^2) sin(omega_b t) - 2 zeta omega_b cos(omega_b t)]
- * (DESIGN.md §3; the paper's Eq. 20c has the sign wrong).
+ * (docs/models.md §3; the paper's Eq. 20c has the sign wrong).
  * init = 0 "comoving": u(0) = 0, u'(0) = 0 (the structure starts moving with the base);
  * init = 1 "rest":     u(0) = 0, u'(0) = -f'(0) r  (absolute displacement and velocity 0).
  * Outputs at the n_out times t_out (ascending, >= 0): the ABSOLUTE tip displacement

@@ -1,4 +1,4 @@
-/* paper_case.h - TEST SUPPORT: the paper's example (El-Raheb 2007; DESIGN.md §1) as a
+/* paper_case.h - TEST SUPPORT: the paper's example (El-Raheb 2007; docs/models.md §1) as a
  * bp_case, the common starting point of the model tests, which then apply their own
  * overrides (method, tolerances, times, cable model, ...). */
 #ifndef BPSIM_TESTS_PAPER_CASE_H
