@@ -2,6 +2,7 @@
 #
 #   make run      deps + build + run cases/paper.ini into out/paper/ (CSV, JSON, PNG)
 #   make check    deps + build + every test
+#   make test T=NAME   one suite (tests/test_NAME.c or tests/test_NAME.sh)
 #   make deps     apt-get install the Debian packages that are missing (silent otherwise)
 #   make sanitize ASan+UBSan build of everything, then the test suite
 #   make bench    benchmarks (ratios measured in one run)
@@ -23,7 +24,9 @@ CPPFLAGS += -DBPSIM_MPI
 DEB_PKGS_MPI = libopenmpi-dev openmpi-bin
 endif
 
-CPPFLAGS += -Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE
+CPPFLAGS += -Iinclude -Isrc -I/usr/include/suitesparse -D_DEFAULT_SOURCE
+# generated header dependencies (BUILD/**/*.d, included below)
+DEPFLAGS  = -MMD -MP
 CFLAGS   += -std=c11 $(OPT) $(WARN) $(XCFLAGS)
 LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
             -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
@@ -36,16 +39,33 @@ DEB_PKGS = libsundials-dev libsuitesparse-dev liblapacke-dev libopenblas-dev \
            libinih-dev libcjson-dev gnuplot-nox parallel $(DEB_PKGS_MPI)
 
 # -- sources ------------------------------------------------------------------
+# the library: src/*.c but main.c; the command layer: src/cli/*.c (+ main.c), only in
+# the executable
 LIB_SRC   = $(filter-out src/main.c,$(wildcard src/*.c))
 LIB_OBJ   = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB       = $(BUILD)/libbpsim.a
+CLI_SRC   = src/main.c $(wildcard src/cli/*.c)
+CLI_OBJ   = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 BIN       = $(BUILD)/bpsim
 SUP_SRC   = $(wildcard tests/support/*.c)
 SUP_OBJ   = $(SUP_SRC:tests/support/%.c=$(BUILD)/obj/support/%.o)
 TEST_SRC  = $(wildcard tests/test_*.c)
 TEST_BIN  = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SH   = $(wildcard tests/test_*.sh)
-HDRS      = $(wildcard include/bpsim/*.h) $(wildcard tests/support/*.h)
+DEPS      = $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(SUP_OBJ:.o=.d) $(TEST_BIN:=.d)
+
+# make test T=NAME: only the suite NAME (test_NAME or NAME: a tests/*.c binary or a
+# tests/*.sh script), e.g. make test T=cli
+ifdef T
+RUN_BIN   = $(filter $(BUILD)/tests/$(T) $(BUILD)/tests/test_$(T),$(TEST_BIN))
+RUN_SH    = $(filter tests/$(T).sh tests/test_$(T).sh,$(TEST_SH))
+ifeq ($(RUN_BIN)$(RUN_SH),)
+$(error T=$(T): no such test suite (tests/test_*.c, tests/test_*.sh))
+endif
+else
+RUN_BIN   = $(TEST_BIN)
+RUN_SH    = $(TEST_SH)
+endif
 
 .PHONY: all deps deps-qa run check test sanitize valgrind bench fuzz fuzz-replay clean plots
 all: $(BIN) $(TEST_BIN)
@@ -65,18 +85,20 @@ deps:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
-$(BUILD)/obj/%.o: src/%.c $(HDRS) | $(BUILD)/obj
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
-$(BUILD)/obj/support/%.o: tests/support/%.c $(HDRS) | $(BUILD)/obj/support
-	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) -c $< -o $@
+$(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj $(BUILD)/obj/cli
+	$(CC) $(CPPFLAGS) $(DEPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILD)/obj/support/%.o: tests/support/%.c | $(BUILD)/obj/support
+	$(CC) $(CPPFLAGS) $(DEPFLAGS) -Itests $(CFLAGS) -c $< -o $@
 $(LIB): $(LIB_OBJ)
-	$(AR) rcs $@ $^
-$(BIN): src/main.c $(LIB) $(HDRS)
-	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB) $(LDLIBS) -o $@
-$(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) $(HDRS) | $(BUILD)/tests
-	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $< $(SUP_OBJ) $(LIB) $(LDLIBS) -o $@
-$(BUILD)/obj $(BUILD)/obj/support $(BUILD)/tests:
+	rm -f $@; $(AR) rcs $@ $^
+$(BIN): $(CLI_OBJ) $(LIB)
+	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+$(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ -Itests $(CFLAGS) $< $(SUP_OBJ) $(LIB) \
+	  $(LDLIBS) -o $@
+$(BUILD)/obj $(BUILD)/obj/cli $(BUILD)/obj/support $(BUILD)/tests:
 	mkdir -p $@
+-include $(DEPS)
 
 run: deps
 	$(MAKE) --no-print-directory $(BIN)
@@ -99,11 +121,11 @@ check: deps
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory test
 
-test: $(BIN) $(TEST_BIN)
-	@fail=0; for t in $(TEST_BIN); do \
+test: $(BIN) $(RUN_BIN)
+	@fail=0; for t in $(RUN_BIN); do \
 	  echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; \
 	done; \
-	for s in $(TEST_SH); do \
+	for s in $(RUN_SH); do \
 	  echo "== $$s"; BPSIM=$(BIN) sh $$s || { echo "FAILED: $$s"; fail=1; }; \
 	done; \
 	if [ $$fail -ne 0 ]; then echo "bpsim: some tests FAILED"; exit 1; fi; \

@@ -158,6 +158,34 @@ expect 0 "" "compare from model.initial_angle_rad = 0.1: linear, delayed, couple
   "$BPSIM" compare "$cases/coupled-fig8.ini" --set model.initial_angle_rad=0.1 \
   --set solver.t_end_s=0.5 --set output.snapshots_s= -o "$tmp/cmp2"
 
+# one option parser: every command refuses the options it does not take, names the
+# commands that do, and spells the shared options the same way
+expect 2 "unknown option --modes (an option of modes, converge" "run --modes refused" -- "$BPSIM" run "$good" --modes 3 -o "$tmp/o"
+for o in --cable --axial --markdown "--kappa-o 1:2:3" "--mu-r 5" "--vary beam.mu_r=1,2" "--rtol 1e-3" "--delays 0"; do
+  expect 2 "unknown option ${o%% *}" "run $o refused" -- "$BPSIM" run "$good" $o -o "$tmp/o"
+done
+expect 2 "unknown option --set" "keys --set refused" -- "$BPSIM" keys --set a.b=1
+expect 2 "unknown option --vary" "modes --vary refused" -- "$BPSIM" modes "$good" --vary beam.mu_r=1
+expect 2 "unknown option --resume" "compare --resume refused" -- "$BPSIM" compare "$good" --resume
+expect 2 "unknown option --models" "converge --models refused" -- "$BPSIM" converge "$good" --models linear
+[ -e "$tmp/o" ] && bad "a refused option left output behind" || ok "refused options wrote nothing"
+expect 0 "" "run --output=DIR --set=K=V" -- "$BPSIM" run "$good" --output="$tmp/eq" --set=solver.t_end_s=0.5
+[ "$(wc -l < "$tmp/eq/history.csv")" -eq 7 ] && ok "--set=K=V applied" || bad "--set=K=V not applied"
+expect 0 "" "run -s K=V -oDIR" -- "$BPSIM" run "$good" -s solver.t_end_s=0.5 "-o$tmp/eq2"
+cmp -s "$tmp/eq/history.csv" "$tmp/eq2/history.csv" && ok "-s / -oDIR spell --set / --output" || bad "-s, -oDIR differ"
+expect 2 "\-\-set needs S.K=V" "--set without a value" -- "$BPSIM" run "$good" --set
+expect 2 "\-j 0: out of range (expected an integer in \[1, 4096\])" "sweep -j 0" -- "$BPSIM" sweep "$good" --vary beam.mu_r=1 -j 0
+expect 2 "unexpected argument x" "keys takes no argument" -- "$BPSIM" keys x
+docs=$(cd "$(dirname "$0")/.." && pwd)/docs/cli.md
+for c in run modes compare sweep merge converge keys; do
+  "$BPSIM" $c --help > "$tmp/help" 2>&1 || bad "$c --help exits non-zero"
+  miss=""
+  for o in $(sed -n 's/^  \(-., \|    \)\(--[a-z-]*\).*/\2/p' "$tmp/help"); do
+    awk -v c="### bpsim $c" -v o="\`$o\`" '$0 == c { on = 1; next } /^### / { on = 0 } on && index($0, o) { f = 1 } END { exit !f }' "$docs" || miss="$miss $o"
+  done
+  [ -z "$miss" ] && ok "docs/cli.md lists every option of $c" || bad "docs/cli.md lacks $c:$miss"
+done
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then

@@ -1,4 +1,4 @@
-/* test_converge.c - `bpsim converge` (bp_cmd_converge) on the linear paper case (5 s,
+/* test_converge.c - `bpsim converge` (the executable beside build/tests/) on the linear paper case (5 s,
  * 10 modes, atol = 1e-4 rtol) and on the cable model.
  *
  * 1. The error falls as rtol falls: along every method/solver series max |wL - wL_exact|
@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "bpsim/case.h"
@@ -117,6 +118,38 @@ static int run_error(const bp_case *c, const double *ref, long n, double *mx, do
     return rc;
 }
 
+/* `bpsim converge ARGV...` run as the executable: BUILD/bpsim beside BUILD/tests/ (this
+ * test's directory).  Returns its exit status, or -1. */
+static int bpsim_converge(int argc, char **argv)
+{
+    char exe[1024];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0) return -1;
+    exe[len] = 0;
+    for (int k = 0; k < 2; ++k) {
+        char *slash = strrchr(exe, '/');
+        if (!slash) return -1;
+        *slash = 0;
+    }
+    if (strlen(exe) + 8 > sizeof exe) return -1;
+    strcat(exe, "/bpsim");
+    char **av = calloc((size_t)argc + 3, sizeof *av);
+    if (!av) return -1;
+    av[0] = exe;
+    av[1] = "converge";
+    for (int i = 0; i < argc; ++i) av[i + 2] = argv[i];
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(exe, av);
+        _exit(127);
+    }
+    free(av);
+    int status;
+    if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return -1;
+    return WEXITSTATUS(status);
+}
+
 static int load(const char *path, int n, const char *const *set, bp_case *c)
 {
     bp_case_error e;
@@ -144,7 +177,7 @@ int main(void)
     char *argv[] = {case_path, "--rtol", "1e-3,1e-5,1e-7,1e-9,1e-11", "--atol-scale", "1e-4",
                     "--methods", "bdf,adams", "--solvers", "dense,klu", "--modes", "1,2,4,8",
                     "--outputs", "wL_m,phi_rad", "-o", out, "--no-plot"};
-    int rc = bp_cmd_converge((int)(sizeof argv / sizeof argv[0]), argv);
+    int rc = bpsim_converge((int)(sizeof argv / sizeof argv[0]), argv);
     CHECK("bpsim converge on the linear case exits 0", rc == 0);
     snprintf(csv, sizeof csv, "%s/converge.csv", out);
     row rows[256];
@@ -246,7 +279,7 @@ int main(void)
     snprintf(out2, sizeof out2, "%s/conv-cable", dir);
     char *argv2[] = {"cases/cable-fig7.ini", "--set", "solver.t_end_s=0.5", "--rtol", "1e-4,1e-6",
                      "--methods", "bdf", "--solvers", "klu", "-o", out2, "--no-plot"};
-    rc = bp_cmd_converge((int)(sizeof argv2 / sizeof argv2[0]), argv2);
+    rc = bpsim_converge((int)(sizeof argv2 / sizeof argv2[0]), argv2);
     snprintf(txt, sizeof txt, "%s/converge.txt", out2);
     fp = fopen(txt, "r");
     got = fp ? fread(buf, 1, sizeof buf - 1, fp) : 0;

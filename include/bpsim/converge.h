@@ -22,11 +22,4 @@ int bp_converge_error(const bp_table *a, int col_a, const bp_table *ref, int col
  * NaN with fewer than two such pairs. */
 double bp_converge_slope(int n, const double *x, const double *y);
 
-/* bpsim converge CASE [--set S.K=V]... [--rtol SPEC] [--methods LIST] [--solvers LIST]
- * [--modes LIST] [--modes-key KEY] [--outputs LIST] [-o DIR] [--no-plot]
- * (argv without the subcommand).  Returns the exit status: 0 (the study is written; runs
- * that failed are marked in it), 2 bad input, 3 the reference run failed, 4 output not
- * written. */
-int bp_cmd_converge(int argc, char **argv);
-
 #endif

@@ -212,13 +212,4 @@ void bp_sweep_mpi_bcast(int *value);   /* rank 0's value to every rank          
 int bp_sweep_mpi_farm(const bp_sweep_plan *p, const bp_sweep_opts *o, const long *todo,
                       long n_todo, bp_sweep_stats *st, char *err, size_t errlen);
 
-/* --- command line ----------------------------------------------------------------- */
-
-/* bpsim sweep CASE --vary KEY=SPEC... [-j N] -o DIR [--resume] ...  (argv without the
- * subcommand).  Returns the exit status: 0 every point ok, 2 bad input, 3 some point
- * failed (sweep.csv is still complete), 4 output not written, 128+signal interrupted. */
-int bp_cmd_sweep(int argc, char **argv);
-/* bpsim merge [-o OUT] [--partial] DIR...  Returns 0, 2, 3 (some point failed) or 4. */
-int bp_cmd_merge(int argc, char **argv);
-
 #endif

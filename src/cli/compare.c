@@ -8,8 +8,6 @@
  * the first variant; the table says which.  CVODE statistics and the wall time are listed
  * per variant.  Every variant's history is kept in DIR/<variant>/, and
  * scripts/plot-compare.sh draws the overlays. */
-#include "bpsim/compare.h"
-
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +17,7 @@
 #include "bpsim/model.h"
 #include "bpsim/run.h"
 #include "bpsim/table.h"
+#include "cli/cli.h"
 
 #define MAX_VARIANTS 16
 
@@ -56,43 +55,36 @@ static int parse_list(const char *s, char items[][32], int max)
     return n;
 }
 
-static void usage(void)
+typedef struct {
+    const char *models, *delays, *out_dir;
+    int n_set;
+    const char *set[BP_MAX_SET];
+} compare_args;
+
+static const cli_opt compare_opts[] = {
+    CLI_STR("models", 0, compare_args, models, "LIST",
+            "models to run, from linear,delayed,coupled (default all three)"),
+    CLI_STR("delays", 0, compare_args, delays, "LIST",
+            "delays of the delayed model, s (default the case's model.delay_s)"),
+    CLI_OUTPUT(compare_args, out_dir, "output directory (default out/<case name>-compare)"),
+    CLI_SET(compare_args, set, n_set),
+    CLI_HELP_OPT,
+    CLI_END
+};
+
+static void compare_init(void *args)
 {
-    fprintf(stderr, "usage: bpsim compare CASE [--models linear,delayed,coupled] "
-            "[--delays 0,1e-3,1e-2] [--set S.K=V]... [-o DIR]\n");
+    ((compare_args *)args)->models = "linear,delayed,coupled";
 }
 
-int bp_cmd_compare(int argc, char **argv)
+static int compare_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
-    const char *case_path = NULL, *models = "linear,delayed,coupled", *delays = NULL,
-               *out_dir = NULL;
-    const char *set[BP_MAX_SET];
-    int n_set = 0;
-    for (int i = 0; i < argc; ++i) {
-        int more = i + 1 < argc;
-        if (!strcmp(argv[i], "--models") && more) models = argv[++i];
-        else if (!strcmp(argv[i], "--delays") && more) delays = argv[++i];
-        else if (!strcmp(argv[i], "-o") && more) out_dir = argv[++i];
-        else if ((!strcmp(argv[i], "--set") || !strcmp(argv[i], "-s")) && more && n_set < BP_MAX_SET)
-            set[n_set++] = argv[++i];
-        else if (argv[i][0] != '-' && !case_path) case_path = argv[i];
-        else {
-            fprintf(stderr, "bpsim compare: unexpected argument %s\n", argv[i]);
-            usage();
-            return 2;
-        }
-    }
-    if (!case_path) {
-        usage();
-        return 2;
-    }
+    (void)npos;
+    const compare_args *a = args;
+    const char *models = a->models, *delays = a->delays, *out_dir = a->out_dir;
     bp_case base;
-    bp_case_error cerr;
-    if (bp_case_load(case_path, n_set, set, 0, &base, &cerr)) {
-        fprintf(stderr, "bpsim: ");
-        bp_case_error_print(&cerr, stderr);
-        return 2;
-    }
+    if (cli_load_case(cmd->name, pos[0], a->n_set, a->set, 0, &base))
+        return CLI_EXIT_BADINPUT;
     char mlist[8][32], dlist[MAX_VARIANTS][32];
     int nm = parse_list(models, mlist, 8), nd = 0;
     double dvals[MAX_VARIANTS];
@@ -104,7 +96,7 @@ int bp_cmd_compare(int argc, char **argv)
             if (*end || !(dvals[i] >= 0) || !isfinite(dvals[i])) {
                 fprintf(stderr, "bpsim compare: --delays %s: '%s' is not a delay >= 0 s\n",
                         delays, dlist[i]);
-                return 2;
+                return CLI_EXIT_BADINPUT;
             }
         }
     } else {
@@ -122,7 +114,7 @@ int bp_cmd_compare(int argc, char **argv)
             fprintf(stderr, "bpsim compare: --models: unknown model '%s' (allowed: linear, "
                     "delayed, coupled)\n", mlist[i]);
             free(v);
-            return 2;
+            return CLI_EXIT_BADINPUT;
         }
         int reps = t == BP_MODEL_DELAYED ? nd : 1;
         for (int k = 0; k < reps && nv < MAX_VARIANTS; ++k) {
@@ -176,7 +168,7 @@ int bp_cmd_compare(int argc, char **argv)
                 bp_model_free(m);
                 for (int k = 0; k <= i; ++k) bp_run_result_free(&v[k].r);
                 free(v);
-                return 4;
+                return CLI_EXIT_IO;
             }
             v[i].ok = 1;
         } else {
@@ -193,14 +185,14 @@ int bp_cmd_compare(int argc, char **argv)
     if (bp_mkdir_p(dir, err, sizeof err)) {
         fprintf(stderr, "bpsim compare: %s\n", err);
         free(v);
-        return 4;
+        return CLI_EXIT_IO;
     }
     const char *tmp = bp_outset_add(&o, dir, "compare.csv");
     txt = fopen(tmp, "w");
     if (!txt) {
         fprintf(stderr, "bpsim compare: cannot write %s\n", tmp);
         free(v);
-        return 4;
+        return CLI_EXIT_IO;
     }
     fprintf(txt, "variant,model,delay_s,quantity,unit,peak_abs,t_peak_s,rms_diff_vs_ref,"
             "max_diff_vs_ref,reference,steps,rhs_evals,jac_evals,wall_s,status\n");
@@ -260,5 +252,20 @@ int bp_cmd_compare(int argc, char **argv)
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);
     free(v);
-    return failures < 0 ? 4 : failures ? 3 : 0;
+    return failures < 0 ? CLI_EXIT_IO : failures ? CLI_EXIT_SOLVER : CLI_EXIT_OK;
 }
+
+const cli_command cli_cmd_compare = {
+    .name = "compare",
+    .synopsis = "CASE [--models linear,delayed,coupled] [--delays 0,1e-3,1e-2] [-o DIR]",
+    .summary = "the same case as each model: peaks, times, differences from the coupled\n"
+               "model, CVODE statistics; DIR/compare.csv and DIR/<variant>/ histories",
+    .notes = "exit status: 0 every variant ran, 2 bad input, 3 a variant failed (compare.csv\n"
+             "marks it), 4 output not written\n",
+    .opts = compare_opts,
+    .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
+    .run = compare_main,
+    .catch_signals = 1,
+    .args_size = sizeof(compare_args),
+    .init = compare_init,
+};

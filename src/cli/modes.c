@@ -1,0 +1,337 @@
+/* modes.c - `bpsim modes`: the eigensets without a time integration (docs/cli.md):
+ * the beam-pendulum modes of a case (table on stdout; DIR/modes.csv, DIR/shapes.csv),
+ * the cable + tip-mass modes (--cable, docs/models.md), the coupled beam-cable
+ * extensional modes (--axial) and the nondimensional sweep of paper Fig. 3 (--kappa-o,
+ * --mu-r: DIR/modes_sweep.csv). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bpsim/axialmodes.h"
+#include "bpsim/cablemodes.h"
+#include "bpsim/flexmodes.h"
+#include "bpsim/table.h"
+#include "cli/cli.h"
+
+typedef struct {
+    const char *out_dir, *kappa_spec;
+    double mu_r;
+    int n_modes, n_set, cable, axial;
+    const char *set[BP_MAX_SET];
+} modes_args;
+
+static const cli_opt modes_opts[] = {
+    CLI_OUTPUT(modes_args, out_dir, "also write the tables into DIR (CSV)"),
+    CLI_SET(modes_args, set, n_set),
+    CLI_INT("modes", 0, modes_args, n_modes, "K", 1, 200,
+            "number of modes (default: the case's model.flex_modes, cable.modes, axial.modes)"),
+    CLI_FLAG("cable", 0, modes_args, cable, 1, "the cable + tip-mass eigenset"),
+    CLI_FLAG("axial", 0, modes_args, axial, 1, "the coupled beam-cable extensional eigenset"),
+    CLI_STR("kappa-o", 0, modes_args, kappa_spec, "A:B:N",
+            "nondimensional sweep of kappa_o over N points from A to B (paper Fig. 3)"),
+    CLI_NUM("mu-r", 0, modes_args, mu_r, "M", 1, 0, INFINITY,
+            "mass ratio mu_r of the --kappa-o sweep"),
+    CLI_HELP_OPT,
+    CLI_END
+};
+
+static void modes_init(void *args)
+{
+    ((modes_args *)args)->mu_r = NAN;
+}
+
+static const char *const mode_cols[] = {"mode",     "omega_rad_s",       "w_tilde",
+                                        "kappa_over_pi", "wL_over_wmx",
+                                        "log10_yp_over_wmx", "Njj", "Nbj"};
+
+static void mode_row(const bp_flexmodes *m, int j, double *row)
+{
+    row[0] = j + 1;
+    row[1] = m->omega_rad_s[j];
+    row[2] = m->w_tilde[j];
+    row[3] = m->kappa[j] / M_PI;
+    row[4] = m->psi_tip[j];
+    row[5] = m->p.pendulum ? log10(fabs(m->Y_m[j])) : -INFINITY;
+    row[6] = m->Njj_kg[j];
+    row[7] = m->Nbj_kg[j];
+}
+
+static int parse_range(const char *spec, double *a, double *b, int *n)
+{
+    char tail;
+    if (sscanf(spec, "%lf:%lf:%d%c", a, b, n, &tail) != 3 || !(*a > 0) || !(*b >= *a) ||
+        *n < 1 || *n > 1000000 || !isfinite(*b))
+        return -1;
+    return 0;
+}
+
+static int cmd_modes_sweep(const modes_args *a)
+{
+    double k0, k1;
+    int np;
+    if (parse_range(a->kappa_spec, &k0, &k1, &np) || k0 < 0.01 || k1 > 100) {
+        fprintf(stderr, "bpsim: --kappa-o %s: expected A:B:N with 0.01 <= A <= B <= 100, "
+                "N >= 1\n", a->kappa_spec);
+        return CLI_EXIT_BADINPUT;
+    }
+    if (!isfinite(a->mu_r)) {
+        fprintf(stderr, "bpsim: --kappa-o needs --mu-r M\n");
+        return CLI_EXIT_BADINPUT;
+    }
+    int nm = a->n_modes ? a->n_modes : 3;
+    int nc = 2 + 4 * nm;
+    char **names = calloc((size_t)nc, sizeof(char *));
+    const char *stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx"};
+    names[0] = strdup("kappa_o");
+    names[1] = strdup("mu_r");
+    for (int j = 0; j < nm; ++j)
+        for (int q = 0; q < 4; ++q) {
+            char buf[64];
+            snprintf(buf, sizeof buf, "%s_%d", stem[q], j + 1);
+            names[2 + 4 * j + q] = strdup(buf);
+        }
+    bp_table t;
+    bp_table_init(&t, nc, (const char *const *)names);
+    for (int i = 0; i < nc; ++i) free(names[i]);
+    free(names);
+    double *row = calloc((size_t)nc, sizeof(double));
+    int rc = 0;
+    for (int i = 0; i < np && !rc; ++i) {
+        double ko = np == 1 ? k0 : k0 + (k1 - k0) * i / (np - 1);
+        bp_flexmodes *m;
+        if (bp_flexmodes_create_nd(ko, a->mu_r, nm, &m)) {
+            fprintf(stderr, "bpsim: modes failed at kappa_o = %g\n", ko);
+            rc = CLI_EXIT_SOLVER;
+            break;
+        }
+        row[0] = ko;
+        row[1] = a->mu_r;
+        for (int j = 0; j < nm; ++j) {
+            double mr[8];
+            mode_row(m, j, mr);
+            row[2 + 4 * j] = mr[2];
+            row[3 + 4 * j] = mr[3];
+            row[4 + 4 * j] = mr[4];
+            row[5 + 4 * j] = mr[5];
+        }
+        bp_table_add_row(&t, row);
+        bp_flexmodes_free(m);
+    }
+    free(row);
+    if (!rc) {
+        char dir[1100], err[1024];
+        snprintf(dir, sizeof dir, "%s", a->out_dir ? a->out_dir : "out/modes-sweep");
+        bp_outset o = {0};
+        if (bp_mkdir_p(dir, err, sizeof err) ||
+            bp_table_write_csv(&t, bp_outset_add(&o, dir, "modes_sweep.csv"), err, sizeof err) ||
+            bp_outset_commit(&o, err, sizeof err)) {
+            bp_outset_abort(&o);
+            fprintf(stderr, "bpsim: %s\n", err);
+            rc = CLI_EXIT_IO;
+        } else {
+            printf("bpsim: %d points, mu_r = %g, %d modes -> %s/modes_sweep.csv\n", np, a->mu_r,
+                   nm, dir);
+        }
+    }
+    bp_table_free(&t);
+    return rc;
+}
+
+/* Write table t as DIR/name atomically; returns 0 or CLI_EXIT_IO. */
+static int write_table(const bp_table *t, const char *dir, const char *name)
+{
+    char err[1024];
+    bp_outset o = {0};
+    if (bp_mkdir_p(dir, err, sizeof err) ||
+        bp_table_write_csv(t, bp_outset_add(&o, dir, name), err, sizeof err) ||
+        bp_outset_commit(&o, err, sizeof err)) {
+        bp_outset_abort(&o);
+        fprintf(stderr, "bpsim: %s\n", err);
+        return CLI_EXIT_IO;
+    }
+    return 0;
+}
+
+static int need_cable(const bp_case *c)
+{
+    if (isfinite(c->EA_N) && isfinite(c->cable_density_kg_m3) && c->mass_kg > 0)
+        return 0;
+    fprintf(stderr, "bpsim: %s: cable modes need cable.EA_N, cable.density_kg_m3 and "
+            "pendulum.mass_kg\n", c->path);
+    return CLI_EXIT_BADINPUT;
+}
+
+/* bpsim modes CASE --cable: the cable + tip-mass eigenset . */
+static int cmd_modes_cable(const modes_args *a, const bp_case *c)
+{
+    if (need_cable(c))
+        return CLI_EXIT_BADINPUT;
+    int nm = a->n_modes ? a->n_modes : c->cable_modes;
+    bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
+                          c->mass_kg, c->paper_projection};
+    bp_cablemodes *m;
+    if (bp_cablemodes_create(&cp, nm, &m)) {
+        fprintf(stderr, "bpsim: %s: the cable eigenset could not be computed\n", c->path);
+        return CLI_EXIT_SOLVER;
+    }
+    static const char *const cols[] = {"mode", "omega_rad_s", "k_lc", "Njj", "Nbj"};
+    printf("# cable modes of %s: rho_c Ac lc/mp = %.6g, c = %.6g m/s, N_cbj %s\n", c->name,
+           m->mass_ratio, m->wave_speed_m_s,
+           c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+    printf("%4s %14s %12s %12s %14s\n", "mode", "omega_rad_s", "k_lc", "Njj_kg", "Nbj_s2");
+    bp_table t;
+    bp_table_init(&t, 5, cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[5] = {j + 1, m->omega_rad_s[j], m->k_lc[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %12.8f %12.6g %14.6g\n", j + 1, row[1], row[2], row[3], row[4]);
+    }
+    int rc = a->out_dir ? write_table(&t, a->out_dir, "cable_modes.csv") : 0;
+    bp_table_free(&t);
+    bp_cablemodes_free(m);
+    return rc;
+}
+
+/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset . */
+static int cmd_modes_axial(const modes_args *a, const bp_case *c)
+{
+    if (need_cable(c))
+        return CLI_EXIT_BADINPUT;
+    int nm = a->n_modes ? a->n_modes : c->axial_modes;
+    bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
+                          c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
+                          c->cable_length_m, c->mass_kg, c->paper_projection};
+    bp_axialmodes *m;
+    if (bp_axialmodes_create(&ap, nm, &m)) {
+        fprintf(stderr, "bpsim: %s: the extensional eigenset could not be computed\n", c->path);
+        return CLI_EXIT_SOLVER;
+    }
+    static const char *const cols[] = {"mode", "omega_rad_s", "Njj", "Nbj"};
+    printf("# coupled beam-cable extensional modes of %s: EbAb = %.6g N, N_ebj %s\n", c->name,
+           m->bar_EA_N, c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+    printf("%4s %14s %12s %14s %12s\n", "mode", "omega_rad_s", "Njj_kg", "Nbj_s2", "bar_share");
+    bp_table t;
+    bp_table_init(&t, 4, cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[4] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %12.6g %14.6g %12.4f\n", j + 1, row[1], row[2], row[3],
+               m->bar_mass_fraction[j]);
+    }
+    int rc = a->out_dir ? write_table(&t, a->out_dir, "axial_modes.csv") : 0;
+    bp_table_free(&t);
+    bp_axialmodes_free(m);
+    return rc;
+}
+
+static int modes_main(const cli_command *cmd, int npos, char **pos, void *args)
+{
+    const modes_args *a = args;
+    if (a->kappa_spec)
+        return cmd_modes_sweep(a);
+    if (npos < 1) {
+        fprintf(stderr, "bpsim modes: a case file is needed, or --kappa-o A:B:N --mu-r M "
+                "(see bpsim modes --help)\n");
+        return CLI_EXIT_BADINPUT;
+    }
+    bp_case c;
+    int rc = cli_load_case(cmd->name, pos[0], a->n_set, a->set, 1, &c);
+    if (rc)
+        return rc;
+    if (a->cable)
+        return cmd_modes_cable(a, &c);
+    if (a->axial)
+        return cmd_modes_axial(a, &c);
+    if (!c.nondimensional && !isfinite(c.EI_Nm2)) {
+        fprintf(stderr, "bpsim: %s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
+                "modes (use --cable or --axial for the axial subsystems)\n", c.path);
+        return CLI_EXIT_BADINPUT;
+    }
+    int nm = a->n_modes ? a->n_modes : c.flex_modes;
+    if (nm < 1 || nm > 200)
+        return CLI_EXIT_BADINPUT;
+    bp_flexmodes *m = NULL;
+    if (c.nondimensional) {
+        rc = bp_flexmodes_create_nd(c.kappa_o, c.enabled ? c.mu_r : INFINITY, nm, &m);
+    } else {
+        bp_flex_params fp = {c.EI_Nm2, c.length_m, c.mass_per_length_kg_m, c.mass_kg,
+                             c.cable_length_m, c.g_m_s2, c.enabled};
+        rc = bp_flexmodes_create(&fp, nm, &m);
+    }
+    if (rc) {
+        fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c.path);
+        return CLI_EXIT_SOLVER;
+    }
+    printf("# beam-pendulum modes of %s: kappa_o = %.6g, mu_r = %.6g, omega_o = %.6g rad/s%s\n",
+           c.name, m->kappa_o, m->mu_r, m->omega_o_rad_s,
+           c.nondimensional ? " (nondimensional: lb = mb = omega_o = 1, N in units of mb lb)"
+                            : "");
+    printf("%4s %14s %11s %13s %11s %17s %12s %12s\n", "mode", "omega_rad_s", "w_tilde",
+           "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx", "Njj_kg", "Nbj_kg");
+    bp_table t;
+    bp_table_init(&t, 8, mode_cols);
+    for (int j = 0; j < nm; ++j) {
+        double row[8];
+        mode_row(m, j, row);
+        bp_table_add_row(&t, row);
+        printf("%4d %14.8g %11.6f %13.6f %11.6f %17.6f %12.6g %12.6g\n", j + 1, row[1], row[2],
+               row[3], row[4], row[5], row[6], row[7]);
+    }
+    if (a->out_dir) {
+        int np = c.shape_points;
+        const char **names = calloc((size_t)nm + 1, sizeof(char *));
+        char (*buf)[32] = calloc((size_t)nm, sizeof *buf);
+        names[0] = "x_m";
+        for (int j = 0; j < nm; ++j) {
+            snprintf(buf[j], sizeof buf[j], "psi_%d", j + 1);
+            names[j + 1] = buf[j];
+        }
+        bp_table sh;
+        bp_table_init(&sh, nm + 1, names);
+        double *row = calloc((size_t)nm + 1, sizeof(double));
+        double L = m->p.length_m;
+        for (int i = 0; i <= np; ++i) {
+            /* last row: the pendulum mass at x = lb + lc (amplitude Y_j) */
+            row[0] = i < np ? L * i / (np - 1) : L + m->p.cable_length_m;
+            for (int j = 0; j < nm; ++j)
+                row[j + 1] = i < np ? bp_flexmodes_psi(m, j, row[0], 0) : m->Y_m[j];
+            bp_table_add_row(&sh, row);
+        }
+        free(row);
+        char err[1024];
+        bp_outset o = {0};
+        if (bp_mkdir_p(a->out_dir, err, sizeof err) ||
+            bp_table_write_csv(&t, bp_outset_add(&o, a->out_dir, "modes.csv"), err, sizeof err) ||
+            bp_table_write_csv(&sh, bp_outset_add(&o, a->out_dir, "shapes.csv"), err,
+                               sizeof err) ||
+            bp_outset_commit(&o, err, sizeof err)) {
+            bp_outset_abort(&o);
+            fprintf(stderr, "bpsim: %s\n", err);
+            rc = CLI_EXIT_IO;
+        }
+        bp_table_free(&sh);
+        free(names);
+        free(buf);
+    }
+    bp_table_free(&t);
+    bp_flexmodes_free(m);
+    return rc;
+}
+
+const cli_command cli_cmd_modes = {
+    .name = "modes",
+    .synopsis = "CASE [--set S.K=V]... [--modes K] [-o DIR]\n"
+                "CASE --cable | --axial [--modes K] [-o DIR]\n"
+                "--kappa-o A:B:N --mu-r M [--modes K] [-o DIR]",
+    .summary = "beam-pendulum eigenset: table on stdout; DIR/modes.csv, DIR/shapes.csv;\n"
+               "--cable: cable + tip-mass modes (DIR/cable_modes.csv); --axial: coupled\n"
+               "beam-cable extensional modes (DIR/axial_modes.csv); --kappa-o: the\n"
+               "nondimensional sweep of paper Fig. 3 (DIR/modes_sweep.csv)",
+    .opts = modes_opts,
+    .min_pos = 0, .max_pos = 1, .pos_name = "a case file",
+    .run = modes_main,
+    .catch_signals = 1,
+    .args_size = sizeof(modes_args),
+    .init = modes_init,
+};
