@@ -1,7 +1,7 @@
 /* modes.c - `bpsim modes`: the eigensets without a time integration (docs/cli.md):
  * the beam-pendulum modes of a case (table on stdout; DIR/modes.csv, DIR/shapes.csv),
- * the cable + tip-mass modes (--cable, docs/models.md), the coupled beam-cable
- * extensional modes (--axial) and the nondimensional sweep of paper Fig. 3 (--kappa-o,
+ * the cable + tip-mass modes (--cable, docs/models.md §4), the coupled beam-cable
+ * extensional modes (--axial, §5) and the nondimensional sweep of paper Fig. 3 (--kappa-o,
  * --mu-r: DIR/modes_sweep.csv). */
 #include <math.h>
 #include <stdio.h>
@@ -162,7 +162,7 @@ static int need_cable(const bp_case *c)
     return CLI_EXIT_BADINPUT;
 }
 
-/* bpsim modes CASE --cable: the cable + tip-mass eigenset . */
+/* bpsim modes CASE --cable: the cable + tip-mass eigenset (docs/models.md §4). */
 static int cmd_modes_cable(const modes_args *a, const bp_case *c)
 {
     if (need_cable(c))
@@ -193,7 +193,7 @@ static int cmd_modes_cable(const modes_args *a, const bp_case *c)
     return rc;
 }
 
-/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset . */
+/* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset (docs/models.md §5). */
 static int cmd_modes_axial(const modes_args *a, const bp_case *c)
 {
     if (need_cable(c))
