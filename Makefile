@@ -6,6 +6,7 @@
 #   make deps     apt-get install the Debian packages that are missing (silent otherwise)
 #   make sanitize ASan+UBSan build of everything, then the test suite
 #   make bench    benchmarks (ratios measured in one run)
+#   make install  PREFIX=/usr/local DESTDIR= (docs/install.md); make uninstall
 
 CC      ?= gcc
 BUILD   ?= build
@@ -27,7 +28,8 @@ endif
 CPPFLAGS += -Iinclude -Isrc -I/usr/include/suitesparse -D_DEFAULT_SOURCE
 # generated header dependencies (BUILD/**/*.d, included below)
 DEPFLAGS  = -MMD -MP
-CFLAGS   += -std=c11 $(OPT) $(WARN) $(XCFLAGS)
+# -fPIC everywhere: the same objects make libbpsim.a, libbpsim.so and the executable
+CFLAGS   += -std=c11 $(OPT) -fPIC $(WARN) $(XCFLAGS)
 LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
             -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
             -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
@@ -38,6 +40,10 @@ LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
 DEB_PKGS = libsundials-dev libsuitesparse-dev liblapacke-dev libopenblas-dev \
            libinih-dev libcjson-dev gnuplot-nox parallel $(DEB_PKGS_MPI)
 
+# -- the version: written once, in the public header ---------------------------
+VERSION  := $(shell sed -n 's/^\#define BPSIM_VERSION "\(.*\)"/\1/p' include/bpsim/bpsim.h)
+SOMAJOR  := $(shell sed -n 's/^\#define BPSIM_VERSION_MAJOR \([0-9]*\)/\1/p' include/bpsim/bpsim.h)
+
 # -- sources ------------------------------------------------------------------
 # the library: src/*.c but main.c; the command layer: src/cli/*.c (+ main.c), only in
 # the executable
@@ -46,6 +52,8 @@ LIB_OBJ   = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB       = $(BUILD)/libbpsim.a
 CLI_SRC   = src/main.c $(wildcard src/cli/*.c)
 CLI_OBJ   = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
+SONAME    = libbpsim.so.$(SOMAJOR)
+SO        = $(BUILD)/libbpsim.so.$(VERSION)
 BIN       = $(BUILD)/bpsim
 SUP_SRC   = $(wildcard tests/support/*.c)
 SUP_OBJ   = $(SUP_SRC:tests/support/%.c=$(BUILD)/obj/support/%.o)
@@ -67,8 +75,9 @@ RUN_BIN   = $(TEST_BIN)
 RUN_SH    = $(TEST_SH)
 endif
 
-.PHONY: all deps deps-qa run check test sanitize valgrind bench fuzz fuzz-replay clean plots
-all: $(BIN) $(TEST_BIN)
+.PHONY: all deps deps-qa run check test sanitize valgrind bench fuzz fuzz-replay clean plots \
+        install uninstall
+all: $(BIN) $(SO) $(TEST_BIN)
 
 # Quality-gate tools (make valgrind, make fuzz), installed by those targets when missing.
 DEB_PKGS_QA = valgrind clang libclang-rt-14-dev
@@ -91,6 +100,12 @@ $(BUILD)/obj/support/%.o: tests/support/%.c | $(BUILD)/obj/support
 	$(CC) $(CPPFLAGS) $(DEPFLAGS) -Itests $(CFLAGS) -c $< -o $@
 $(LIB): $(LIB_OBJ)
 	rm -f $@; $(AR) rcs $@ $^
+# the shared library exports the public interface only (bpsim.h: bpsim_*)
+$(SO): $(LIB_OBJ) src/libbpsim.map
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/libbpsim.map \
+	  $(LIB_OBJ) $(LDLIBS) -o $@
+	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libbpsim.so
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
 $(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) | $(BUILD)/tests
@@ -121,12 +136,13 @@ check: deps
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory test
 
-test: $(BIN) $(RUN_BIN)
+test: $(BIN) $(SO) $(RUN_BIN)
 	@fail=0; for t in $(RUN_BIN); do \
 	  echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; \
 	done; \
 	for s in $(RUN_SH); do \
-	  echo "== $$s"; BPSIM=$(BIN) sh $$s || { echo "FAILED: $$s"; fail=1; }; \
+	  echo "== $$s"; BPSIM=$(BIN) BPSIM_XCFLAGS="$(XCFLAGS)" sh $$s || \
+	    { echo "FAILED: $$s"; fail=1; }; \
 	done; \
 	if [ $$fail -ne 0 ]; then echo "bpsim: some tests FAILED"; exit 1; fi; \
 	echo "bpsim: all tests passed"
@@ -159,6 +175,16 @@ valgrind: deps-qa
 	  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	    $(BIN) $$cmd $$c -o $(BUILD)/valgrind/$$(basename $$c .ini) >/dev/null; \
 	done; echo "bpsim: valgrind clean"
+
+# Install into $(DESTDIR)$(PREFIX) (layout: docs/install.md); uninstall removes exactly
+# the files the install listed in share/bpsim/install-manifest.txt.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+install: $(BIN) $(LIB) $(SO)
+	BUILD=$(BUILD) VERSION=$(VERSION) SONAME=$(SONAME) LDLIBS="$(LDLIBS)" \
+	  sh scripts/install.sh install "$(DESTDIR)" "$(PREFIX)"
+uninstall:
+	sh scripts/install.sh uninstall "$(DESTDIR)" "$(PREFIX)"
 
 clean:
 	rm -rf build build-san build-fuzz build-mpi out

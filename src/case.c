@@ -807,28 +807,18 @@ int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err)
     return validate_ctx(&p, modes_only);
 }
 
-int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
-                 bp_case *c, bp_case_error *err)
+/* Parse the open stream fp (named path in c->path, c->name and every message), apply
+ * the overrides and validate: the body of bp_case_load and bp_case_load_text. */
+static int load_stream(FILE *fp, const char *path, int n_set, const char *const *set,
+                       int modes_only, bp_case *c, bp_case_error *err)
 {
-    memset(err, 0, sizeof *err);
-    bp_case_defaults(c);
     parse_ctx p;
     memset(&p, 0, sizeof p);
     p.c = c;
     p.err = err;
     p.file = path;
-    snprintf(c->path, sizeof c->path, "%s", path);
-    const char *base = strrchr(path, '/');
-    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
-    char *dot = strrchr(c->name, '.');
-    if (dot && dot != c->name) *dot = 0;
-    p.fp = fopen(path, "r");
-    if (!p.fp) {
-        set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
-        return 2;
-    }
+    p.fp = fp;
     int rc = ini_parse_stream(counting_reader, &p, on_ini_entry, &p);
-    fclose(p.fp);
     free(p.buf);
     free(p.long_value);
     if (p.failed)
@@ -841,22 +831,68 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
     for (int i = 0; i < n_set; ++i)
         if (set_with_ctx(&p, set[i]))
             return 2;
-    return validate_ctx(&p, modes_only);
+    return modes_only == BP_CASE_PARSE_ONLY ? 0 : validate_ctx(&p, modes_only);
+}
+
+/* Defaults, then the case's path and name (the basename without its extension). */
+static void load_begin(const char *path, bp_case *c, bp_case_error *err)
+{
+    memset(err, 0, sizeof *err);
+    bp_case_defaults(c);
+    snprintf(c->path, sizeof c->path, "%s", path);
+    const char *base = strrchr(path, '/');
+    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
+    char *dot = strrchr(c->name, '.');
+    if (dot && dot != c->name) *dot = 0;
+}
+
+int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
+                 bp_case *c, bp_case_error *err)
+{
+    load_begin(path, c, err);
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
+        return 2;
+    }
+    int rc = load_stream(fp, path, n_set, set, modes_only, c, err);
+    fclose(fp);
+    return rc;
+}
+
+int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
+                      const char *const *set, int modes_only, bp_case *c, bp_case_error *err)
+{
+    load_begin(path, c, err);
+    /* fmemopen refuses an empty buffer: an empty case is one blank line */
+    FILE *fp = len ? fmemopen((void *)text, len, "r") : fmemopen("\n", 1, "r");
+    if (!fp) {
+        set_err(err, path, 0, "", "", "cannot read the case text: %s", strerror(errno));
+        return 2;
+    }
+    int rc = load_stream(fp, path, n_set, set, modes_only, c, err);
+    fclose(fp);
+    return rc;
+}
+
+void bp_case_error_format(const bp_case_error *err, char *buf, size_t len)
+{
+    char where[1100] = "", what[400] = "";
+    if (err->line > 0)
+        snprintf(where, sizeof where, "%s:%d: ", err->file, err->line);
+    else if (err->file[0])
+        snprintf(where, sizeof where, "%s: ", err->file);
+    if (err->key[0])
+        snprintf(what, sizeof what, "%s%s%s: ", err->key, err->value[0] ? " = " : "",
+                 err->value);
+    snprintf(buf, len, "%s%s%s", where, what, err->message);
 }
 
 void bp_case_error_print(const bp_case_error *err, FILE *out)
 {
-    if (err->line > 0)
-        fprintf(out, "%s:%d: ", err->file, err->line);
-    else if (err->file[0])
-        fprintf(out, "%s: ", err->file);
-    if (err->key[0]) {
-        fprintf(out, "%s", err->key);
-        if (err->value[0])
-            fprintf(out, " = %s", err->value);
-        fprintf(out, ": ");
-    }
-    fprintf(out, "%s\n", err->message);
+    char buf[2048];
+    bp_case_error_format(err, buf, sizeof buf);
+    fprintf(out, "%s\n", buf);
 }
 
 const char *bp_model_name(bp_model_type t) { return model_names[t]; }

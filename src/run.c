@@ -15,6 +15,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bpsim/bpsim.h"
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -369,7 +371,7 @@ static void echo_to_json(void *user, const char *section, const char *key, const
 static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_result *r)
 {
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "bpsim", "0.1");
+    cJSON_AddStringToObject(root, "bpsim", BPSIM_VERSION);
     cJSON_AddStringToObject(root, "case_file", c->path);
     cJSON_AddStringToObject(root, "case_name", c->name);
     cJSON_AddStringToObject(root, "model", m->name);

@@ -5,6 +5,7 @@
 #ifndef BPSIM_CASE_H
 #define BPSIM_CASE_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 #define BP_MAX_LIST 64   /* longest list value (snapshots, stations) */
@@ -84,6 +85,14 @@ void bp_case_defaults(bp_case *c);
 int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
                  bp_case *c, bp_case_error *err);
 
+/* The same with the case file's contents given as text (len bytes; NUL bytes end a line
+ * as in a file): `path` names it in c->path, c->name and every message.  modes_only =
+ * BP_CASE_PARSE_ONLY checks the syntax, the keys and each value's range, not the case's
+ * completeness or consistency (bpsim.h: a case is validated by each run). */
+#define BP_CASE_PARSE_ONLY (-1)
+int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
+                      const char *const *set, int modes_only, bp_case *c, bp_case_error *err);
+
 /* Apply one "section.key=value" override to an already-loaded case (no validation). */
 int bp_case_set(bp_case *c, const char *assignment, bp_case_error *err);
 
@@ -92,6 +101,8 @@ int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err);
 
 /* Print the error in the one documented format: "file:line: key = value: message". */
 void bp_case_error_print(const bp_case_error *err, FILE *out);
+/* The same message in buf (no newline). */
+void bp_case_error_format(const bp_case_error *err, char *buf, size_t len);
 
 /* Nondimensional groups of docs/models.md §1 (Eq. 4). */
 double bp_case_omega_o(const bp_case *c);   /* sqrt(g/lc), rad/s */

@@ -250,8 +250,9 @@ static void fmt_num(char *buf, size_t len, double v, int digits)
     else snprintf(buf, len, "%.*g", digits, v);
 }
 
-/* Where scripts/plot-converge.sh is: $BPSIM_SCRIPTS, next to the binary (../scripts),
- * or ./scripts.  Returns 0 with the path, or -1. */
+/* Where scripts/plot-converge.sh is: $BPSIM_SCRIPTS, next to the binary (installed:
+ * ../libexec/bpsim, docs/install.md; in the build tree: ../scripts), or ./scripts.
+ * Returns 0 with the path, or -1. */
 static int find_plot_script(char *buf, size_t len)
 {
     const char *env = getenv("BPSIM_SCRIPTS");
@@ -266,6 +267,8 @@ static int find_plot_script(char *buf, size_t len)
         char *slash = strrchr(exe, '/');
         if (slash) {
             *slash = 0;
+            snprintf(buf, len, "%s/../libexec/bpsim/plot-converge.sh", exe);
+            if (!access(buf, R_OK)) return 0;
             snprintf(buf, len, "%s/../scripts/plot-converge.sh", exe);
             if (!access(buf, R_OK)) return 0;
         }
