@@ -15,6 +15,9 @@
  * every error keep their meaning and their line numbers. */
 #include "bpsim/case.h"
 
+#include "bpsim/motion.h"
+#include "bpsim/record.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <ini.h>
@@ -25,7 +28,7 @@
 #include <string.h>
 #include <strings.h>
 
-typedef enum { K_DOUBLE, K_INT, K_LONG, K_BOOL, K_ENUM, K_LIST } key_type;
+typedef enum { K_DOUBLE, K_INT, K_LONG, K_BOOL, K_ENUM, K_LIST, K_STRING } key_type;
 
 typedef struct {
     const char *section, *key;
@@ -47,6 +50,10 @@ static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
 static const char *const swing_names[] = {"prescribed", NULL};
 static const char *const angle_names[] = {"theta", "phi", NULL};
+static const char *const motion_names[] = {"sine", "record", "move", NULL};
+static const char *const recfmt_names[] = {"auto", "csv", "at2", NULL};
+static const char *const quantity_names[] = {"acceleration", "velocity", "displacement", NULL};
+static const char *const baseline_names[] = {"none", "linear", "quadratic", NULL};
 
 #define F(x) offsetof(bp_case, x)
 #define POS(lo, hi) lo, hi, 1, 0, 0
@@ -110,6 +117,36 @@ static const key_def keys[] = {
     {"base", "initial_state", K_ENUM, F(initial_state), 0, RANGE(0, 1), init_names, "-",
      "comoving: structure starts moving rigidly with the base (reproduces the paper's "
      "figures); rest: Eq. (18) as printed, at rest while the base starts at a_b omega_b"},
+    {"base", "motion", K_ENUM, F(motion), 0, RANGE(0, 2), motion_names, "-",
+     "sine: the paper's Eq. (20) (amplitude_m ... duration_s); record: a ground-motion "
+     "record (record_*); move: a point-to-point move (move_*); docs/base-motion.md"},
+    {"base", "record_file", K_STRING, F(record_file), 0, RANGE(0, 0), NULL, "-",
+     "record: the record file, relative to the case file's directory"},
+    {"base", "record_format", K_ENUM, F(record_format), 0, RANGE(0, 2), recfmt_names, "-",
+     "record: auto (by extension: .csv/.txt, .at2/.vt2/.dt2) | csv (time_s,value) | at2 "
+     "(PEER NGA: NPTS=, DT= in line 4, then the values)"},
+    {"base", "record_quantity", K_ENUM, F(record_quantity), 0, RANGE(0, 2), quantity_names, "-",
+     "record: what the values are; acceleration linear between samples, velocity linear "
+     "between samples, displacement the not-a-knot cubic spline"},
+    {"base", "record_scale", K_DOUBLE, F(record_scale), 0, RANGE(-1e6, 1e6), NULL, "SI/unit",
+     "record: factor from the record's units to SI (auto: 9.80665 for an AT2 acceleration "
+     "record, in g; 1 otherwise)"},
+    {"base", "baseline", K_ENUM, F(baseline), 0, RANGE(0, 2), baseline_names, "-",
+     "record: drift correction, the least-squares displacement trend whose f'' is linear "
+     "(linear) or quadratic (quadratic) in t, removed from the acceleration"},
+    {"base", "record_pad_s", K_DOUBLE, F(record_pad_s), 0, RANGE(0, 1e6), NULL, "s",
+     "record: zero acceleration after the record; solver.t_end_s, when not given, is the "
+     "record's end plus this"},
+    {"base", "move_distance_m", K_DOUBLE, F(move_distance_m), 0, RANGE(-1e4, 1e4), NULL, "m",
+     "move: the support's travel (signed, not 0)"},
+    {"base", "move_max_speed_m_s", K_DOUBLE, F(move_max_speed_m_s), 0, POS(0, 1e4), NULL,
+     "m/s", "move: speed limit"},
+    {"base", "move_max_accel_m_s2", K_DOUBLE, F(move_max_accel_m_s2), 0, POS(0, 1e6), NULL,
+     "m/s^2", "move: acceleration limit"},
+    {"base", "move_max_jerk_m_s3", K_DOUBLE, F(move_max_jerk_m_s3), 0, RANGE(0, 1e9), NULL,
+     "m/s^3", "move: jerk limit (S-curve); 0 = none (trapezoidal velocity profile)"},
+    {"base", "move_start_s", K_DOUBLE, F(move_start_s), 0, RANGE(0, 1e6), NULL, "s",
+     "move: when the move starts"},
     {"model", "type", K_ENUM, F(type), 0, RANGE(0, 4), model_names, "-",
      "linear | cable | axial | delayed | coupled"},
     {"model", "flex_modes", K_INT, F(flex_modes), 0, RANGE(1, 200), NULL, "-",
@@ -213,6 +250,9 @@ void bp_case_defaults(bp_case *c)
     c->decay_1_s = 0.0;
     c->duration_s = INFINITY;
     c->initial_state = BP_INIT_COMOVING;
+    c->motion = BP_BASE_SINE;
+    c->record_scale = NAN;
+    c->move_distance_m = c->move_max_speed_m_s = c->move_max_accel_m_s2 = NAN;
     c->type = BP_MODEL_LINEAR;
     c->flex_modes = 10;
     c->swing_amplitude_rad = 1.0;
@@ -248,6 +288,8 @@ static void range_text(const key_def *k, char *buf, size_t len)
 {
     if (k->type == K_BOOL) {
         snprintf(buf, len, "true | false");
+    } else if (k->type == K_STRING) {
+        snprintf(buf, len, "a file name");
     } else if (k->type == K_ENUM) {
         size_t o = 0;
         buf[0] = 0;
@@ -298,7 +340,20 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
     range_text(k, range, sizeof range);
     char *field = (char *)c + k->offset;
     char msg[512];
+    if (k->offset == offsetof(bp_case, t_end_s))
+        c->t_end_given = 1;       /* a record's default end does not override it */
     switch (k->type) {
+    case K_STRING: {
+        size_t n = strlen(value);
+        if (n >= BP_MAX_PATH) {
+            set_err(err, file, line, full, value, "too long (%zu characters; at most %d)", n,
+                    BP_MAX_PATH - 1);
+            return 2;
+        }
+        memset(field, 0, BP_MAX_PATH);
+        memcpy(field, value, n);
+        return 0;
+    }
     case K_BOOL: {
         const char *t[] = {"true", "yes", "on", "1"}, *f[] = {"false", "no", "off", "0"};
         for (int i = 0; i < 4; ++i) {
@@ -628,6 +683,131 @@ static int line_of(const parse_ctx *p, const char *section, const char *key)
     return find_key(section, key, &idx) ? (p->given_line[idx] > 0 ? p->given_line[idx] : 0) : 0;
 }
 
+void bp_case_record_path(const bp_case *c, char *buf, size_t len)
+{
+    const char *slash = strrchr(c->path, '/');
+    if (c->record_file[0] == '/' || !slash)
+        snprintf(buf, len, "%s", c->record_file);
+    else
+        snprintf(buf, len, "%.*s/%s", (int)(slash - c->path), c->path, c->record_file);
+}
+
+double bp_case_record_scale(const bp_case *c, int fmt)
+{
+    if (!isnan(c->record_scale))
+        return c->record_scale;
+    return fmt == BP_RECFMT_AT2 && c->record_quantity == BP_QTY_ACCELERATION ? 9.80665 : 1.0;
+}
+
+/* A motion's knots must stay finite (huge values, samples 1e-300 s apart). */
+static int motion_finite(const bp_motion *m)
+{
+    for (long k = 0; k < m->n; ++k)
+        if (!isfinite(m->f_m[k]) || !isfinite(m->v_m_s[k]) || !isfinite(m->a_m_s2[k]) ||
+            !isfinite(m->j_m_s3[k]))
+            return 0;
+    return isfinite(m->peak_v_m_s) && isfinite(m->peak_a_m_s2);
+}
+
+/* base.motion = record: read the record (errors name its file and line), check that its
+ * scaled, integrated motion is finite, and end the run at its end + record_pad_s unless
+ * solver.t_end_s was given. */
+static int validate_record(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    int line = line_of(p, "base", "record_file");
+    if (!c->record_file[0]) {
+        set_err(p->err, p->file, line_of(p, "base", "motion"), "base.record_file", "",
+                "missing required key (base.motion = record needs the record file)%s", "");
+        return 2;
+    }
+    char path[BP_MAX_PATH + 1100];
+    bp_case_record_path(c, path, sizeof path);
+    bp_record r;
+    bp_record_error e;
+    int rc = bp_record_read(path, (bp_record_format)c->record_format, &r, &e);
+    if (rc) {
+        set_err(p->err, path, e.line, "base.record_file", c->record_file, "%s",
+                rc < 0 ? "no memory for the record" : e.message);
+        return 2;
+    }
+    double scale = bp_case_record_scale(c, r.format);
+    for (long i = 0; i < r.n; ++i)
+        r.value[i] *= scale;
+    bp_motion *m = NULL;
+    rc = bp_motion_from_samples(r.n, r.t_s, r.value, (bp_record_quantity)c->record_quantity,
+                                (bp_baseline)c->baseline, &m);
+    double end = r.t_s[r.n - 1];
+    bp_record_free(&r);
+    int finite = !rc && motion_finite(m);
+    bp_motion_free(m);
+    if (!finite) {
+        set_err(p->err, path, 0, "base.record_file", c->record_file, "%s", rc ?
+                "no memory for the record" : "the scaled record's motion is not finite "
+                "(values too large for base.record_scale, or samples too close in time)");
+        return 2;
+    }
+    if (!c->t_end_given) {
+        c->t_end_s = end + c->record_pad_s;
+        if (!(c->t_end_s > 0.0 && c->t_end_s <= 1e6)) {
+            char v[64];
+            snprintf(v, sizeof v, "%g", c->t_end_s);
+            set_err(p->err, p->file, line, "solver.t_end_s", v, "the record's end plus "
+                    "base.record_pad_s must be in (0, 1e6] s: give solver.t_end_s%s", "");
+            return 2;
+        }
+    }
+    return 0;
+}
+
+static int validate_move(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    struct { const char *k; double v; } req[] = {
+        {"move_distance_m", c->move_distance_m},
+        {"move_max_speed_m_s", c->move_max_speed_m_s},
+        {"move_max_accel_m_s2", c->move_max_accel_m_s2}};
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(req[i].v)) {
+            char full[64];
+            snprintf(full, sizeof full, "base.%s", req[i].k);
+            set_err(p->err, p->file, line_of(p, "base", "motion"), full, "",
+                    "missing required key (base.motion = move)%s", "");
+            return 2;
+        }
+    if (c->move_distance_m == 0.0) {
+        set_err(p->err, p->file, line_of(p, "base", "move_distance_m"), "base.move_distance_m",
+                "0", "a move needs a distance (allowed: nonzero in [-1e4, 1e4] m)%s", "");
+        return 2;
+    }
+    bp_motion *m = NULL;
+    int rc = bp_motion_move(c->move_distance_m, c->move_max_speed_m_s, c->move_max_accel_m_s2,
+                            c->move_max_jerk_m_s3, c->move_start_s, &m);
+    int finite = !rc && motion_finite(m) && isfinite(m->end_s) && m->end_s <= 1e7;
+    bp_motion_free(m);
+    if (!finite) {
+        set_err(p->err, p->file, line_of(p, "base", "motion"), "base.motion", "move",
+                "the move's profile is not finite for these limits (distance %g m, speed "
+                "%g m/s, acceleration %g m/s^2, jerk %g m/s^3)", c->move_distance_m,
+                c->move_max_speed_m_s, c->move_max_accel_m_s2, c->move_max_jerk_m_s3);
+        return 2;
+    }
+    return 0;
+}
+
+static int validate_motion(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    if (c->type == BP_MODEL_CABLE || c->type == BP_MODEL_AXIAL) {
+        set_err(p->err, p->file, line_of(p, "base", "motion"), "base.motion",
+                motion_names[c->motion], "model.type = %s has no base (it prescribes the "
+                "swing); base.motion applies to linear, delayed and coupled (allowed here: "
+                "sine)", bp_model_name(c->type));
+        return 2;
+    }
+    return c->motion == BP_BASE_RECORD ? validate_record(p) : validate_move(p);
+}
+
 static int validate_ctx(parse_ctx *p, int modes_only)
 {
     bp_case *c = p->c;
@@ -714,11 +894,17 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     }
     if (modes_only)
         return 0;
-    if (!isfinite(c->amplitude_m) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
+    if (c->motion != BP_BASE_SINE) {
+        int rc = validate_motion(p);
+        if (rc)
+            return rc;
+    }
+    int sine = c->motion == BP_BASE_SINE;
+    if (sine && !isfinite(c->amplitude_m) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
         set_err(err, file, 0, "base.amplitude_m", "", "missing required key in [base]%s", "");
         return 2;
     }
-    if (!isfinite(c->frequency_hz) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
+    if (sine && !isfinite(c->frequency_hz) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
         set_err(err, file, 0, "base.frequency_hz", "", "missing required key in [base]%s", "");
         return 2;
     }
@@ -928,6 +1114,10 @@ void bp_case_print_keys(FILE *out, int markdown)
             else snprintf(def, sizeof def, "%g", v);
             if (!strcmp(k->key, "kappa_o") || !strcmp(k->key, "mu_r"))
                 snprintf(def, sizeof def, "-");
+            if (!strcmp(k->key, "record_scale"))
+                snprintf(def, sizeof def, "auto");
+            if (!strncmp(k->key, "move_", 5) && isnan(v))
+                snprintf(def, sizeof def, "required (move)");
             break;
         }
         case K_INT: snprintf(def, sizeof def, "%d", *(const int *)field); break;
@@ -937,6 +1127,7 @@ void bp_case_print_keys(FILE *out, int markdown)
             snprintf(def, sizeof def, "%s",
                      k->names == swing_names ? "prescribed" : k->names[*(const int *)field]);
             break;
+        case K_STRING: snprintf(def, sizeof def, "required (record)"); break;
         default: snprintf(def, sizeof def, "(none)"); break;
         }
         if (markdown) {
@@ -956,6 +1147,26 @@ void bp_case_print_keys(FILE *out, int markdown)
     }
 }
 
+/* The keys of the base motion that is not in use are not echoed (the summary of a sine
+ * case is unchanged by the record and move keys, and a record case does not echo the
+ * sine's parameters). */
+static int key_applies(const bp_case *c, const key_def *k)
+{
+    if (strcmp(k->section, "base"))
+        return 1;
+    const char *n = k->key;
+    if (!strcmp(n, "motion"))
+        return c->motion != BP_BASE_SINE;
+    if (!strcmp(n, "amplitude_m") || !strcmp(n, "frequency_hz") || !strcmp(n, "decay_1_s") ||
+        !strcmp(n, "duration_s"))
+        return c->motion == BP_BASE_SINE;
+    if (!strncmp(n, "record_", 7) || !strcmp(n, "baseline"))
+        return c->motion == BP_BASE_RECORD;
+    if (!strncmp(n, "move_", 5))
+        return c->motion == BP_BASE_MOVE;
+    return 1;
+}
+
 void bp_case_echo(const bp_case *c,
                   void (*emit)(void *user, const char *section, const char *key,
                                const char *value),
@@ -965,8 +1176,17 @@ void bp_case_echo(const bp_case *c,
         const key_def *k = &keys[i];
         const char *field = (const char *)c + k->offset;
         char buf[2048];
+        if (!key_applies(c, k))
+            continue;
         switch (k->type) {
-        case K_DOUBLE: snprintf(buf, sizeof buf, "%.10g", *(const double *)field); break;
+        case K_STRING: snprintf(buf, sizeof buf, "%s", field); break;
+        case K_DOUBLE:
+            if (isnan(*(const double *)field) && !strcmp(k->key, "record_scale")) {
+                snprintf(buf, sizeof buf, "auto");
+                break;
+            }
+            snprintf(buf, sizeof buf, "%.10g", *(const double *)field);
+            break;
         case K_INT: snprintf(buf, sizeof buf, "%d", *(const int *)field); break;
         case K_LONG: snprintf(buf, sizeof buf, "%ld", *(const long *)field); break;
         case K_BOOL: snprintf(buf, sizeof buf, "%s", *(const int *)field ? "true" : "false"); break;

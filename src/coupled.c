@@ -95,7 +95,7 @@ typedef struct {
     double zeta_lin;
     int comoving;
     double E_static;
-    const char *cols[BASE_COLS + 2];
+    const char *cols[BASE_COLS + 4];
 } cpl_impl;
 
 /* ------------------------------------------------------------------------------------ */
@@ -528,7 +528,9 @@ static int cpl_output(bp_model *m, double t, const double *y, double *row)
     int k = BASE_COLS;
     if (C->na)
         row[k++] = e.Gz - C->W_static;
-    row[k] = e.theta;
+    row[k++] = e.theta;
+    row[k++] = e.fd;
+    row[k] = e.fdd;
     return 0;
 }
 
@@ -554,7 +556,8 @@ static int cpl_at_break(bp_model *m, int k, double t, double *y)
 {
     (void)k; (void)t; (void)y;
     cpl_impl *C = m->impl;
-    C->base.amplitude_m = 0.0;     /* the base stops at t_s; every state is continuous */
+    if (!C->base.motion)
+        C->base.amplitude_m = 0.0; /* the base stops at t_s; every state is continuous */
     return 0;
 }
 
@@ -752,9 +755,9 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
     }
     m->flex = C->modes;
     m->block_omega_rad_s[BP_BLK_FLEX] = C->modes->omega_rad_s;
-    C->base = (bp_base){.amplitude_m = c->amplitude_m,
-                        .omega_b_rad_s = 2.0 * M_PI * c->frequency_hz,
-                        .decay_1_s = c->decay_1_s, .duration_s = INFINITY};
+    int brc = bp_base_from_case(c, &C->base, &m->motion, err, errlen);
+    if (brc)
+        return fail(m, brc);
     C->nb = calloc((size_t)C->n, sizeof(double));
     C->tip_over_N = calloc((size_t)C->n, sizeof(double));
     if (!C->nb || !C->tip_over_N)
@@ -929,16 +932,16 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
     if (C->na)
         C->cols[nc++] = "Tb_tip_N";
     C->cols[nc++] = "theta_rad";
+    C->cols[nc++] = "base_vel_m_s";
+    C->cols[nc++] = "base_acc_m_s2";
     m->ncols = nc;
     m->cols = C->cols;
     m->output = cpl_output;
     m->shape = cpl_shape;
     m->at_break = cpl_at_break;
     m->exact_state = NULL;
-    if (isfinite(c->duration_s) && c->duration_s < c->t_end_s) {
-        m->breaks_s[0] = c->duration_s;
-        m->n_breaks = 1;
-    }
+    if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks))
+        return fail(m, -1);
     *out = m;
     return 0;
 }

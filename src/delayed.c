@@ -56,7 +56,7 @@ typedef struct {
     bp_model *lin;
     double *ylin, *rowlin;
     int lin_broken;
-    const char *cols[N_COLS_BASE + 1];
+    const char *cols[N_COLS_BASE + 3];
 } delayed_impl;
 
 static const char *const delayed_cols[N_COLS_BASE + 1] = {
@@ -229,8 +229,13 @@ static int delayed_output(bp_model *m, double t, const double *y, double *row)
     D->lin->output(D->lin, t, D->ylin, D->rowlin);
     row[11] = k.wL - D->rowlin[2];
     row[12] = row[7] - D->rowlin[7];
+    int col = N_COLS_BASE;
     if (D->axial_on)
-        row[13] = D->EA_b * bp_modalblock_sum(&D->ab, y, Fc, D->dpsi_ab_tip) + Fc;
+        row[col++] = D->EA_b * bp_modalblock_sum(&D->ab, y, Fc, D->dpsi_ab_tip) + Fc;
+    double fdd;
+    bp_base_eval(&D->base, t, NULL, NULL, &fdd);
+    row[col] = k.fd;
+    row[col + 1] = fdd;
     return 0;
 }
 
@@ -256,7 +261,8 @@ static int delayed_at_break(bp_model *m, int kb, double t, double *y)
 {
     (void)kb; (void)t; (void)y;
     delayed_impl *D = m->impl;
-    D->base.amplitude_m = 0.0;
+    if (!D->base.motion)
+        D->base.amplitude_m = 0.0;    /* the sine stops at t_s */
     return 0;
 }
 
@@ -333,7 +339,11 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
     }
     D->omega_o = D->flex->omega_o_rad_s;
     m->flex = D->flex;
-    D->base = (bp_base){c->amplitude_m, 2.0 * M_PI * c->frequency_hz, c->decay_1_s, INFINITY};
+    int brc = bp_base_from_case(c, &D->base, &m->motion, err, errlen);
+    if (brc) {
+        bp_model_free(m);
+        return brc;
+    }
     D->nb_flex = calloc((size_t)nf, sizeof(double));
     D->c_pos = calloc((size_t)nf, sizeof(double));
     D->tip_over_njj = calloc((size_t)nf, sizeof(double));
@@ -458,14 +468,19 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
     }
     m->ode = (bp_ode){.n = m->layout.n, .rhs = delayed_rhs, .jac = delayed_jac,
                       .pattern = &m->pattern, .user = m};
-    m->ncols = N_COLS_BASE + (na ? 1 : 0);
-    m->cols = delayed_cols;
+    int ncol = 0;
+    for (; ncol < N_COLS_BASE + (na ? 1 : 0); ++ncol)
+        D->cols[ncol] = delayed_cols[ncol];
+    D->cols[ncol++] = "base_vel_m_s";
+    D->cols[ncol++] = "base_acc_m_s2";
+    m->ncols = ncol;
+    m->cols = D->cols;
     m->output = delayed_output;
     m->shape = delayed_shape;
     m->at_break = delayed_at_break;
-    if (isfinite(c->duration_s) && c->duration_s < c->t_end_s) {
-        m->breaks_s[0] = c->duration_s;
-        m->n_breaks = 1;
+    if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks)) {
+        bp_model_free(m);
+        return -1;
     }
     *out = m;
     return 0;

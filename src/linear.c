@@ -23,6 +23,7 @@
 #include "bpsim/exact.h"
 #include "bpsim/modalblock.h"
 #include "bpsim/model.h"
+#include "bpsim/pwexact.h"
 
 /* The flexural block's initial state b_j(0), b_j'(0) (docs/models.md §3), shared with the
  * delayed model: the base state (comoving: a_j = a_j' = 0, so b_j'(0) = N~_j f'(0); rest:
@@ -59,7 +60,8 @@ int bp_linear_initial_state(const bp_case *c, const bp_flexmodes *modes, double 
 }
 
 static const char *const linear_cols[] = {"t_s",   "base_m",  "wL_m",       "wL_rel_m",
-                                          "yp_m",  "phi_rad", "dwL_dt_m_s", "Q_N"};
+                                          "yp_m",  "phi_rad", "dwL_dt_m_s", "Q_N",
+                                          "base_vel_m_s", "base_acc_m_s2"};
 
 typedef struct {
     bp_flexmodes *modes;
@@ -70,6 +72,7 @@ typedef struct {
     int pendulum;
     bp_exact_osc *exact;   /* closed form of each mode (NULL if not available)          */
     bp_exact_cursor *cur;  /* per-mode marching cursors on the output grid               */
+    bp_pwexact *nj;        /* base.motion = record | move: per-mode Nigam-Jennings      */
     double cur_t_prev;     /* time of the previous exact_state call (NAN: none)          */
     int cur_ok;            /* the cursors sit at the previous call's time              */
     bp_modalblock flex;    /* the flexural block of the state vector                  */
@@ -100,8 +103,8 @@ static int linear_output(bp_model *m, double t, const double *y, double *row)
 {
     linear_impl *L = m->impl;
     const bp_flexmodes *fm = L->modes;
-    double f, fd;
-    bp_base_eval(&L->base, t, &f, &fd, NULL);
+    double f, fd, fdd;
+    bp_base_eval(&L->base, t, &f, &fd, &fdd);
     double wL = f, yp = L->pendulum ? f : 0.0, dwL = fd;
     for (int j = 0; j < fm->n; ++j) {
         double a, ad;
@@ -119,6 +122,8 @@ static int linear_output(bp_model *m, double t, const double *y, double *row)
     row[5] = L->pendulum ? yp / L->lc_m : 0.0;
     row[6] = dwL;
     row[7] = L->pendulum ? L->mp_kg * L->omega_o * L->omega_o * (wL - yp) : 0.0;
+    row[8] = fd;
+    row[9] = fdd;
     return 0;
 }
 
@@ -146,16 +151,35 @@ static int linear_at_break(bp_model *m, int k, double t, double *y)
 {
     (void)k; (void)t; (void)y;
     linear_impl *L = m->impl;
-    L->base.amplitude_m = 0.0;     /* the base stops at t_s; b, b' are continuous */
-    return 0;
+    if (!L->base.motion)
+        L->base.amplitude_m = 0.0; /* the base stops at t_s; b, b' are continuous */
+    return 0;                      /* a motion's kinks: f, f' continuous, nothing to do */
 }
 
 /* The closed form at t.  Successive calls on a uniform grid (the run loop's output grid)
  * march the cursors of exact.h; any other time (a snapshot off the grid, the stop at t_s,
  * the first calls) restarts them from the direct evaluation. */
+/* A record or a move: the relative coordinate a_j by the Nigam-Jennings recurrence
+ * (pwexact.h), then the displacement form b_j = a_j + N~_j f. */
+static int linear_exact_motion(bp_model *m, double t, double *y)
+{
+    linear_impl *L = m->impl;
+    double f, fd;
+    bp_base_eval(&L->base, t, &f, &fd, NULL);
+    for (int j = 0; j < L->modes->n; ++j) {
+        double a, ad, *q = &y[L->flex.off + 2 * j];
+        bp_pwexact_eval(&L->nj[j], L->base.motion, t, &a, &ad);
+        q[0] = a + L->nb_over_njj[j] * f;
+        q[1] = ad + L->nb_over_njj[j] * fd;
+    }
+    return 0;
+}
+
 static int linear_exact(bp_model *m, double t, double *y)
 {
     linear_impl *L = m->impl;
+    if (L->nj)
+        return linear_exact_motion(m, t, y);
     if (!L->exact)
         return -1;
     int n = L->modes->n;
@@ -180,6 +204,32 @@ static int linear_exact(bp_model *m, double t, double *y)
     return 0;
 }
 
+/* The Nigam-Jennings oscillators of a record or move, from the initial state y0 in the
+ * relative coordinates a_j(0) = b_j(0) - N~_j f(0), a_j'(0) = b_j'(0) - N~_j f'(0).  None
+ * (L->nj NULL, exact path refused) when a mode is not underdamped.  -1: no memory. */
+static int linear_motion_exact(linear_impl *L, bp_model *m)
+{
+    int n = L->modes->n;
+    free(L->exact);
+    L->exact = NULL;
+    L->nj = calloc((size_t)n, sizeof(bp_pwexact));
+    if (!L->nj)
+        return -1;
+    double f0, fd0;
+    bp_base_eval(&L->base, 0.0, &f0, &fd0, NULL);
+    for (int j = 0; j < n; ++j) {
+        double g = L->nb_over_njj[j];
+        if (bp_pwexact_init(&L->nj[j], L->modes->omega_rad_s[j], L->zeta, g,
+                            m->y0[bp_q(&m->layout, BP_BLK_FLEX, j)] - g * f0,
+                            m->y0[bp_v(&m->layout, BP_BLK_FLEX, j)] - g * fd0)) {
+            free(L->nj);
+            L->nj = NULL;
+            return 0;
+        }
+    }
+    return 0;
+}
+
 static void linear_destroy(bp_model *m)
 {
     linear_impl *L = m->impl;
@@ -189,6 +239,7 @@ static void linear_destroy(bp_model *m)
     free(L->nb_over_njj);
     free(L->exact);
     free(L->cur);
+    free(L->nj);
     free(L);
 }
 
@@ -229,9 +280,11 @@ int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, 
     L->lc_m = c->cable_length_m;
     L->omega_o = L->modes->omega_o_rad_s;
     L->zeta = c->damping_ratio;
-    L->base = (bp_base){.amplitude_m = c->amplitude_m,
-                        .omega_b_rad_s = 2.0 * M_PI * c->frequency_hz,
-                        .decay_1_s = c->decay_1_s, .duration_s = INFINITY};
+    int rc = bp_base_from_case(c, &L->base, &m->motion, err, errlen);
+    if (rc) {
+        bp_model_free(m);
+        return rc;
+    }
     L->nb_over_njj = calloc((size_t)n, sizeof(double));
     m->y0 = calloc((size_t)2 * n, sizeof(double));
     L->exact = calloc((size_t)n, sizeof(bp_exact_osc));
@@ -249,7 +302,11 @@ int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, 
         bp_model_free(m);
         return -1;
     }
-    for (int j = 0; j < n; ++j) {
+    if (m->motion && linear_motion_exact(L, m)) {
+        bp_model_free(m);
+        return -1;
+    }
+    for (int j = 0; j < n && !m->motion; ++j) {
         double w = L->modes->omega_rad_s[j];
         if (!L->exact ||
             bp_exact_init(&L->exact[j], &true_base, w, L->zeta, L->nb_over_njj[j] * w * w,
@@ -279,9 +336,9 @@ int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, 
     m->shape = linear_shape;
     m->at_break = linear_at_break;
     m->exact_state = linear_exact;
-    if (isfinite(c->duration_s) && c->duration_s < c->t_end_s) {
-        m->breaks_s[0] = c->duration_s;
-        m->n_breaks = 1;
+    if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks)) {
+        bp_model_free(m);
+        return -1;
     }
     *out = m;
     return 0;

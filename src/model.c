@@ -41,6 +41,8 @@ void bp_model_free(bp_model *m)
         m->destroy(m);
     bp_history_free(m->hist);
     bp_jacpattern_free(&m->pattern);
+    free(m->breaks_s);
+    bp_motion_free(m->motion);
     free(m->y0);
     free(m);
 }

@@ -368,6 +368,96 @@ static void echo_to_json(void *user, const char *section, const char *key, const
         cJSON_AddStringToObject(sec, key, value);
 }
 
+/* Peaks of every history column over the rows at t >= t_from. */
+static void peaks_json(cJSON *obj, const bp_table *h, double t_from)
+{
+    for (int col = 1; col < h->ncols; ++col) {
+        double v = 0.0, t = NAN;
+        for (long i = 0; i < h->nrows; ++i)
+            if (bp_table_at(h, i, 0) >= t_from && fabs(bp_table_at(h, i, col)) >= v) {
+                v = fabs(bp_table_at(h, i, col));
+                t = bp_table_at(h, i, 0);
+            }
+        cJSON *o = cJSON_AddObjectToObject(obj, h->names[col]);
+        cJSON_AddNumberToObject(o, "max_abs", v);
+        if (isfinite(t)) cJSON_AddNumberToObject(o, "t_s", t);
+        else cJSON_AddStringToObject(o, "t_s", "none");
+    }
+}
+
+static int col_of(const bp_table *h, const char *name)
+{
+    for (int c = 0; c < h->ncols; ++c)
+        if (!strcmp(h->names[c], name))
+            return c;
+    return -1;
+}
+
+/* After a move: the peaks, at t >= t_from, of the motion relative to the base (the base
+ * has stopped displaced): the mass yp - f, the cable angle (yp - wL)/lc, the tip wL - f. */
+static void residual_json(cJSON *o, const bp_table *h, double t_from, double lc_m)
+{
+    int cb = col_of(h, "base_m"), cw = col_of(h, "wL_m"), cy = col_of(h, "yp_m");
+    double pk[3] = {0, 0, 0}, at[3] = {NAN, NAN, NAN};
+    for (long i = 0; i < h->nrows && cb > 0 && cw > 0 && cy > 0; ++i) {
+        double t = bp_table_at(h, i, 0), f = bp_table_at(h, i, cb);
+        double w = bp_table_at(h, i, cw), y = bp_table_at(h, i, cy);
+        double v[3] = {y - f, (y - w) / lc_m, w - f};
+        for (int k = 0; k < 3 && t >= t_from; ++k)
+            if (fabs(v[k]) >= pk[k]) { pk[k] = fabs(v[k]); at[k] = t; }
+    }
+    static const char *const names[3] = {"yp_rel_m", "cable_angle_rad", "wL_rel_m"};
+    cJSON_AddNumberToObject(o, "from_t_s", t_from);
+    for (int k = 0; k < 3; ++k) {
+        cJSON *p = cJSON_AddObjectToObject(o, names[k]);
+        cJSON_AddNumberToObject(p, "max_abs", pk[k]);
+        if (isfinite(at[k])) cJSON_AddNumberToObject(p, "t_s", at[k]);
+        else cJSON_AddStringToObject(p, "t_s", "none (the run ends before the move does)");
+    }
+}
+
+/* The base motion of a record or move case (docs/base-motion.md §4); a move also gives
+ * the peaks after it has ended, the residual swing. */
+static void motion_json(cJSON *root, const bp_model *m, const bp_run_result *r, double lc_m)
+{
+    const bp_motion *mo = m->motion;
+    cJSON *o = cJSON_AddObjectToObject(root, "base_motion");
+    int rec = mo->kind == BP_MOTION_RECORD;
+    cJSON_AddStringToObject(o, "kind", rec ? "record" : "move");
+    if (rec) {
+        cJSON_AddStringToObject(o, "record", mo->name);
+        cJSON_AddStringToObject(o, "format", mo->format);
+        cJSON_AddStringToObject(o, "quantity", mo->quantity);
+        cJSON_AddNumberToObject(o, "samples", (double)mo->samples);
+        if (isfinite(mo->dt_s))
+            cJSON_AddNumberToObject(o, "dt_s", mo->dt_s);
+        else
+            cJSON_AddStringToObject(o, "dt_s", "not uniform");
+        cJSON_AddNumberToObject(o, "dt_min_s", mo->dt_min_s);
+        cJSON_AddNumberToObject(o, "dt_max_s", mo->dt_max_s);
+        cJSON_AddNumberToObject(o, "scale", mo->scale);
+        cJSON_AddStringToObject(o, "baseline", mo->baseline_name);
+        cJSON_AddItemToObject(o, "baseline_fdd_coef_m_s2_m_s3_m_s4",
+                              cJSON_CreateDoubleArray(mo->baseline_coef, 3));
+        cJSON_AddNumberToObject(o, "pad_s", mo->pad_s);
+    } else {
+        cJSON_AddStringToObject(o, "profile", mo->name);
+        cJSON_AddNumberToObject(o, "start_s", mo->t_s[0] > 0.0 ? mo->t_s[0] :
+                                mo->n > 1 && mo->a_m_s2[0] == 0.0 && mo->j_m_s3[0] == 0.0 ?
+                                mo->t_s[1] : 0.0);
+    }
+    cJSON_AddNumberToObject(o, "end_s", mo->end_s);
+    cJSON_AddNumberToObject(o, "final_disp_m", mo->f_m[mo->n - 1]);
+    cJSON_AddNumberToObject(o, "final_vel_m_s", mo->v_m_s[mo->n - 1]);
+    cJSON_AddNumberToObject(o, "peak_vel_m_s", mo->peak_v_m_s);
+    cJSON_AddNumberToObject(o, "peak_acc_m_s2", mo->peak_a_m_s2);
+    if (!rec) {
+        residual_json(cJSON_AddObjectToObject(o, "residual_swing"), &r->history, mo->end_s,
+                      lc_m);
+        peaks_json(cJSON_AddObjectToObject(o, "peaks_after_move"), &r->history, mo->end_s);
+    }
+}
+
 static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_result *r)
 {
     cJSON *root = cJSON_CreateObject();
@@ -404,6 +494,8 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
             cJSON_AddItemToObject(modes, block_names[b],
                                   cJSON_CreateDoubleArray(m->block_omega_rad_s[b],
                                                           bp_modes_in(&m->layout, (bp_block)b)));
+    if (m->motion)
+        motion_json(root, m, r, c->cable_length_m);
     cJSON *peaks = cJSON_AddObjectToObject(root, "peaks");
     for (int col = 1; col < r->history.ncols; ++col) {
         double v, t;

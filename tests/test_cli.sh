@@ -104,7 +104,9 @@ fi
 # public headers
 expect 0 "" "good run" -- "$BPSIM" run "$good" -o "$tmp/run"
 h=$(head -1 "$tmp/run/history.csv")
-[ "$h" = "t_s,base_m,wL_m,wL_rel_m,yp_m,phi_rad,dwL_dt_m_s,Q_N" ] && ok "history.csv header" || bad "history header: $h"
+# the eight original columns, unchanged, then the base's velocity and acceleration (appended)
+[ "$h" = "t_s,base_m,wL_m,wL_rel_m,yp_m,phi_rad,dwL_dt_m_s,Q_N,base_vel_m_s,base_acc_m_s2" ] &&
+  ok "history.csv header" || bad "history header: $h"
 python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); assert d['peaks']['wL_m']['max_abs']>0 and 'steps' in d['solver']" \
   && ok "summary.json has peaks and solver statistics" || bad "summary.json"
 ls -a "$tmp/run" | grep -q '\.tmp\.' && bad "temporary files left" || ok "no temporary files left"

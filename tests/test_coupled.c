@@ -324,7 +324,7 @@ static void watch_energy(void *user, bp_model *m, double t, const double *y)
     /* theta from the output row (the cable chord angle, last column) */
     double row[32];
     m->output(m, t, y, row);
-    double th = row[m->ncols - 1];
+    double th = row[m->ncols - 3];
     w->th_max = fmax(w->th_max, fabs(th));
     if (t > 0 && w->th_prev < 0 && th >= 0 && w->n_up < 64)
         w->up[w->n_up++] = w->t_prev + (t - w->t_prev) * (-w->th_prev) / (th - w->th_prev);
@@ -684,7 +684,7 @@ static void test_initial_swing(void)
             double row[32];
             m->output(m, 0.0, m->y0, row);
             snprintf(what, sizeof what, "%s: theta_rad(0) = model.initial_angle_rad", v[i].name);
-            CHECK_ABS(what, row[m->ncols - 1], 0.5, 1e-12);
+            CHECK_ABS(what, row[m->ncols - 3], 0.5, 1e-12);
         }
         bp_model_free(m);
         bp_model_free(m0);
@@ -858,7 +858,8 @@ static void test_interface(void)
 {
     static const char *const want[] = {"t_s", "base_m", "wL_m", "wL_rel_m", "yp_m", "phi_rad",
                                        "dwL_dt_m_s", "Q_N", "Fc_N", "dTc_pivot_N", "dQ_N",
-                                       "dwL_m", "dQ_xxL_N", "Tb_tip_N", "theta_rad"};
+                                       "dwL_m", "dQ_xxL_N", "Tb_tip_N", "theta_rad",
+                                       "base_vel_m_s", "base_acc_m_s2"};
     for (int axial = 0; axial <= 1; ++axial) {
         bp_case c = paper_case(0.1, BP_CABLE_RIGID);
         c.axial_on = axial;
@@ -866,16 +867,16 @@ static void test_interface(void)
         c.t_end_s = 2.0;
         bp_model *m = create(&c);
         if (!m) { CHECK("create", 0); continue; }
-        int ok = m->ncols == 14 + axial;
+        int ok = m->ncols == 16 + axial;
         for (int k = 0; ok && k < m->ncols; ++k) {
-            const char *w = (!axial && k == 13) ? want[14] : want[k];
+            const char *w = (!axial && k >= 13) ? want[k + 1] : want[k];
             ok = !strcmp(m->cols[k], w);
         }
         CHECK(axial ? "history columns (axial)" : "history columns", ok);
         bp_run_result r;
         if (!run(&c, m, &r)) {
             /* comoving start: the mass moves with the base, at rest relative to it */
-            CHECK_ABS("comoving: theta(0) = 0", bp_table_at(&r.history, 0, m->ncols - 1), 0.0,
+            CHECK_ABS("comoving: theta(0) = 0", bp_table_at(&r.history, 0, m->ncols - 3), 0.0,
                       0.0);
             CHECK_REL("comoving: wL'(0) = f'(0)", bp_table_at(&r.history, 0, 6),
                       0.1 * (2 * M_PI * 0.4), 1e-12);
@@ -896,7 +897,7 @@ static void test_interface(void)
             for (long i = 0; i < r.history.nrows; ++i)
                 worst = fmax(worst, fabs(bp_table_at(&r.history, i, 10) -
                                          bp_table_at(&r.history, i, 9) *
-                                             sin(bp_table_at(&r.history, i, m->ncols - 1))));
+                                             sin(bp_table_at(&r.history, i, m->ncols - 3))));
             CHECK_ABS("rigid: dQ = dTc sin(theta) (N)", worst, 0.0, 1e-12);
             /* shapes: w(lb) = wL, last point = yp */
             double x[2] = {0.0, 5.0}, w[2], yp;

@@ -21,8 +21,11 @@ typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
 typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
 typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
 typedef enum { BP_ANGLE_THETA, BP_ANGLE_PHI } bp_delayed_angle;
+typedef enum { BP_BASE_SINE, BP_BASE_RECORD, BP_BASE_MOVE } bp_base_motion;
 
-typedef struct {
+#define BP_MAX_PATH 512   /* longest base.record_file */
+
+typedef struct bp_case_s {
     /* [beam] */
     double EI_Nm2, length_m, mass_per_length_kg_m;
     double kappa_o, mu_r;            /* nondimensional alternative (modes only) */
@@ -43,6 +46,15 @@ typedef struct {
     /* [base] */
     double amplitude_m, frequency_hz, decay_1_s, duration_s;
     bp_initial_state initial_state;
+    bp_base_motion motion;           /* sine (paper Eq. 20) | record | move              */
+    char record_file[BP_MAX_PATH];   /* relative to the case file's directory            */
+    int record_format;               /* bp_record_format (record.h): auto | csv | at2    */
+    int record_quantity;             /* bp_record_quantity (motion.h)                    */
+    int baseline;                    /* bp_baseline (motion.h)                           */
+    double record_scale;             /* record units -> SI; NAN: auto (AT2 in g)         */
+    double record_pad_s;             /* zeros after the record (extends t_end)           */
+    double move_distance_m, move_max_speed_m_s, move_max_accel_m_s2, move_max_jerk_m_s3;
+    double move_start_s;
     /* [model] */
     bp_model_type type;
     int flex_modes, paper_nb, axial_on;
@@ -61,6 +73,7 @@ typedef struct {
     double snapshots_s[BP_MAX_LIST];
     int shape_points;
     /* bookkeeping */
+    int t_end_given;                 /* solver.t_end_s set by the file or --set          */
     char name[256];                  /* case name: file basename without .ini */
     char path[1024];
 } bp_case;
@@ -118,6 +131,12 @@ void bp_case_echo(const bp_case *c,
                   void (*emit)(void *user, const char *section, const char *key,
                                const char *value),
                   void *user);
+
+/* base.record_file resolved against the case file's directory, into buf. */
+void bp_case_record_path(const bp_case *c, char *buf, size_t len);
+/* The record scale in effect (base.record_scale, or auto: 9.80665 m/s^2 per g for an
+ * AT2 acceleration record, 1 otherwise) for the resolved format fmt. */
+double bp_case_record_scale(const bp_case *c, int fmt);
 
 /* Names for the enums (for summaries and error messages). */
 const char *bp_model_name(bp_model_type t);

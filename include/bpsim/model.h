@@ -13,9 +13,8 @@
 #include "bpsim/jacpattern.h"
 #include "bpsim/layout.h"
 #include "bpsim/modecache.h"
+#include "bpsim/motion.h"
 #include "bpsim/solver.h"
-
-#define BP_MAX_BREAKS 16
 
 typedef struct bp_model bp_model;
 struct bp_model {
@@ -27,7 +26,8 @@ struct bp_model {
     int ncols;
     const char *const *cols;   /* history.csv header, every name with its unit      */
     int n_breaks;
-    double breaks_s[BP_MAX_BREAKS];
+    double *breaks_s;          /* increasing, malloc'ed (freed by bp_model_free)      */
+    bp_motion *motion;         /* base.motion = record | move (owned), NULL: sine     */
     const bp_flexmodes *flex;  /* flexural eigenset, when the model has one          */
     const double *block_omega_rad_s[BP_BLK_COUNT]; /* frequencies of each modal block  */
     /* one history row at (t, y) */

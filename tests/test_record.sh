@@ -1,0 +1,151 @@
+#!/bin/sh
+# test_record.sh - records and moves from the command line (docs/base-motion.md): every
+# kind of bad record is exit 2 naming the record file and line (missing file, times not
+# increasing or duplicated, non-numbers, NaN/inf, empty, NPTS disagreeing with the data,
+# too long, not a regular file) and writes nothing; the AT2 and CSV forms of the shipped
+# record give the same run; a record suite and a scale sweep (`--vary base.record_file`,
+# `--vary base.record_scale`) give the same rows on 1 and 2 workers and over shards, with
+# the file name in the row, and a half-scaled record halves every response (linearity).
+set -u
+BPSIM=${BPSIM:-build/bpsim}
+here=$(cd "$(dirname "$0")/.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok()   { n=$((n+1)); echo "  ok   $1"; }
+bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
+
+cat > "$tmp/case.ini" <<'EOF'
+[beam]
+EI_Nm2 = 57.4
+length_m = 5
+mass_per_length_kg_m = 0.7
+damping_ratio = 0.02
+[pendulum]
+mass_kg = 0.07
+length_m = 5
+[base]
+motion = record
+record_file = rec.csv
+[solver]
+method = exact
+[output]
+dt_s = 0.01
+EOF
+
+# bad RECORD-NAME "CONTENT" "PATTERN" DESCRIPTION: exit 2, stderr names file:line and the
+# reason, no output directory
+bad_record() {
+  name=$1; pat=$3; what=$4
+  printf '%b' "$2" > "$tmp/$name"
+  rm -rf "$tmp/out"
+  "$BPSIM" run "$tmp/case.ini" --set "base.record_file=$name" -o "$tmp/out" \
+    >"$tmp/stdout" 2>"$tmp/err"
+  rc=$?
+  if [ "$rc" -ne 2 ]; then bad "$what: exit $rc, want 2 ($(head -c 300 "$tmp/err"))"; return; fi
+  if ! grep -q -- "$pat" "$tmp/err"; then bad "$what: stderr lacks '$pat': $(cat "$tmp/err")"; return; fi
+  if [ -e "$tmp/out" ]; then bad "$what: wrote $tmp/out"; return; fi
+  ok "$what (exit 2, nothing written): $(head -1 "$tmp/err" | sed "s|$tmp/||g" | cut -c1-110)"
+}
+
+bad_record dup.csv 'time_s,acc\n0,0\n0.01,1\n0.01,2\n' "dup.csv:4: .*duplicate time" "duplicate time"
+bad_record dec.csv '0,0\n0.02,1\n0.01,2\n' "dec.csv:3: .*decreasing time" "decreasing time"
+bad_record word.csv '0,0\n0.01,abc\n' "word.csv:2: .*'abc' is not a finite number" "a non-number"
+bad_record nan.csv '0,0\n0.01,nan\n' "nan.csv:2: .*not a finite number" "NaN"
+bad_record inf.csv '0,0\n0.01,1\n0.02,-inf\n' "inf.csv:3: .*not a finite number" "inf"
+bad_record three.csv '0,0,1\n' "three.csv:1: .*two comma-separated" "three fields"
+bad_record neg.csv '-0.5,0\n0,1\n' "neg.csv:1: .*negative" "a negative start time"
+bad_record empty.csv '' "empty.csv.*empty record" "an empty record"
+bad_record header.csv 'time_s,acc\n# nothing\n' "header.csv.*empty record" "a header only"
+bad_record one.csv '0,1\n' "one.csv.*at least 2 samples" "a single sample"
+at2h='PEER\nEVENT\nACCELERATION TIME SERIES IN UNITS OF G\n'
+bad_record few.at2 "${at2h}NPTS=   5, DT=   .0100 SEC\n 0.1 0.2\n 0.3\n" \
+  "few.at2:6: .*NPTS = 5 but the file has 3 values" "AT2: fewer values than NPTS"
+bad_record many.at2 "${at2h}NPTS=   2, DT=   .0100 SEC\n 0.1 0.2 0.3\n" \
+  "many.at2:5: .*more values than NPTS = 2" "AT2: more values than NPTS"
+bad_record word.at2 "${at2h}NPTS=   3, DT=   .0100 SEC\n 0.1 x 0.3\n" \
+  "word.at2:5: .*'x' is not a finite number" "AT2: a non-number"
+bad_record nan.at2 "${at2h}NPTS=   3, DT=   .0100 SEC\n 0.1 NaN 0.3\n" \
+  "nan.at2:5: .*not a finite number" "AT2: NaN"
+bad_record nohdr.at2 "${at2h}5 values follow\n" "nohdr.at2:4: .*NPTS= N, DT= dt" "AT2: no NPTS line"
+bad_record dt0.at2 "${at2h}NPTS=   3, DT=   0 SEC\n1 2 3\n" "dt0.at2:4: .*DT = 0 s must be > 0" "AT2: DT = 0"
+bad_record short.at2 'PEER\nEVENT\n' "short.at2.*header needs 4 lines" "AT2: a short header"
+bad_record huge.at2 "${at2h}NPTS= 2000000, DT= .0050 SEC\n" \
+  "huge.at2:4: .*record too long: NPTS = 2000000 (at most 1000000" "AT2: NPTS over the limit"
+awk 'BEGIN { for (i = 0; i <= 1000000; i++) printf "%d,0\n", i }' > "$tmp/long.csv"
+bad_record long.csv "$(cat "$tmp/long.csv")" "long.csv:1000001: .*record too long: more than 1000000" \
+  "CSV: more samples than the limit"
+bad_record noext.dat '0,0\n1,1\n' "noext.dat.*set base.record_format" "unknown extension"
+mkdir -p "$tmp/dir.csv"
+"$BPSIM" run "$tmp/case.ini" --set base.record_file=dir.csv -o "$tmp/out" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "dir.csv.*not a regular file" "$tmp/err" && [ ! -e "$tmp/out" ] &&
+  ok "a directory as record (exit 2)" || bad "a directory as record: $(cat "$tmp/err")"
+"$BPSIM" run "$tmp/case.ini" --set base.record_file=missing.csv -o "$tmp/out" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "missing.csv: base.record_file = missing.csv: cannot read the record: No such file" "$tmp/err" &&
+  [ ! -e "$tmp/out" ] && ok "a missing record file (exit 2): $(sed "s|$tmp/||g" "$tmp/err")" ||
+  bad "missing record file: $(cat "$tmp/err")"
+"$BPSIM" run "$tmp/case.ini" --set base.motion=move --set base.move_distance_m=1 -o "$tmp/out" \
+  >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "base.move_max_speed_m_s: missing required key" "$tmp/err" &&
+  ok "a move without its limits (exit 2)" || bad "move without limits: $(cat "$tmp/err")"
+"$BPSIM" run "$here/cases/cable-fig7.ini" --set base.motion=move -o "$tmp/out" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "base.motion = move: model.type = cable has no base" "$tmp/err" &&
+  ok "base.motion on the cable model refused (exit 2)" || bad "cable + move: $(cat "$tmp/err")"
+
+# a good CSV: header, comments, CRLF, non-uniform times; t_end = record end + pad
+printf 'time_s,acc_m_s2\r\n# a comment\r\n0,0\r\n0.5,1\r\n0.7,-1\r\n1.5,0\r\n' > "$tmp/rec.csv"
+"$BPSIM" run "$tmp/case.ini" --set base.record_pad_s=2 -o "$tmp/good" >/dev/null 2>"$tmp/err" &&
+  tail -1 "$tmp/good/history.csv" | grep -q '^3.5,' &&
+  grep -q '"dt_s":	"not uniform"' "$tmp/good/summary.json" &&
+  ok "non-uniform CSV with header, comment, CRLF; t_end = end + pad = 3.5 s" ||
+  bad "good CSV: $(cat "$tmp/err") $(tail -1 "$tmp/good/history.csv" 2>/dev/null)"
+
+# the shipped record: AT2 (in g) and CSV (in m/s^2) are the same motion
+rec="$here/cases/record.ini"
+for f in at2 csv; do
+  "$BPSIM" run "$rec" --set solver.method=exact --set base.record_file=records/synthetic.$f \
+    --set solver.t_end_s=20 -o "$tmp/$f" >/dev/null 2>&1 || bad "record.ini from .$f"
+done
+if [ -f "$tmp/at2/history.csv" ] && [ -f "$tmp/csv/history.csv" ]; then
+  d=$(paste -d, "$tmp/at2/history.csv" "$tmp/csv/history.csv" | awk -F, 'NR > 1 {
+      for (i = 2; i <= 10; i++) { e = $i - $(i + 10); if (e < 0) e = -e; if (e > m) m = e } }
+      END { printf "%.3g", m }')
+  awk -v d="$d" 'BEGIN { exit !(d < 1e-8) }' && ok "AT2 and CSV forms of the record: max difference $d" ||
+    bad "AT2 vs CSV differ by $d"
+fi
+grep -q '"record":	"synthetic.at2"' "$tmp/at2/summary.json" &&
+  grep -q '"samples":	8000' "$tmp/at2/summary.json" && grep -q '"scale":	9.80665' "$tmp/at2/summary.json" &&
+  ok "summary.json describes the record (name, samples, scale)" || bad "summary base_motion"
+
+# a record suite and a scale sweep: rows identical on 1, 2 workers and over 2 shards
+awk 'NR <= 4 { print; next } { for (i = 1; i <= NF; i++) printf "%15.7E", $i / 2; print "" }' \
+  "$here/cases/records/synthetic.at2" > "$tmp/half.at2"
+cp "$here/cases/records/synthetic.at2" "$tmp/full.at2"
+cp "$rec" "$tmp/record.ini"
+sw() { "$BPSIM" sweep "$tmp/record.ini" --set solver.method=exact --set solver.t_end_s=20 \
+       --vary base.record_file=full.at2,half.at2 --vary base.record_scale=9.80665,4.903325 \
+       --no-progress "$@" >/dev/null 2>"$tmp/sw.err"; }
+sw -j 1 -o "$tmp/s1"; sw -j 2 -o "$tmp/s2"
+sw --shard 1/2 -o "$tmp/sh1"; sw --shard 2/2 -o "$tmp/sh2"
+"$BPSIM" merge -o "$tmp/sm" "$tmp/sh1" "$tmp/sh2" >/dev/null 2>&1
+strip() { sed 's/,[^,]*$//' "$1/sweep.csv"; }
+if [ -f "$tmp/s1/sweep.csv" ] && [ "$(strip "$tmp/s1")" = "$(strip "$tmp/s2")" ] &&
+   [ "$(strip "$tmp/s1")" = "$(strip "$tmp/sm")" ]; then
+  ok "record suite x scale sweep: identical rows on -j 1, -j 2 and 2 shards"
+else
+  bad "sweep rows differ or missing: $(cat "$tmp/sw.err")"
+fi
+# the file name is in the row; half.at2 at full scale = full.at2 at half scale, and half
+# of full.at2 at full scale (the model is linear)
+python_free=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wL_peak_m") c = i; next }
+  { gsub(/"/, "", $2); p[$2 "@" $3] = $c; n++ }
+  END { a = p["full.at2@9.80665"]; b = p["half.at2@9.80665"]; h = p["full.at2@4.903325"]
+        printf "%s %s %s %d", a, b, h, n }' "$tmp/s1/sweep.csv")
+set -- $python_free
+awk -v a="$1" -v b="$2" -v h="$3" -v n="$4" 'BEGIN { e1 = (b - a / 2) / a; e2 = (h - b) / a;
+  if (e1 < 0) e1 = -e1; if (e2 < 0) e2 = -e2; exit !(n == 4 && a > 0 && e1 < 1e-6 && e2 < 1e-6) }' &&
+  ok "rows name the file; half.at2 = full.at2 x 1/2 = full.at2 at half scale (wL peaks $1, $2, $3)" ||
+  bad "record suite rows: $python_free"
+
+echo "record: $n checks, $fail failed"
+[ "$fail" -eq 0 ]
