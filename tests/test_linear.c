@@ -78,7 +78,7 @@ int main(void)
 
     /* 1. closed form vs quadrature */
     {
-        bp_base b = {0.01, 2 * M_PI * 0.4, 0.3, 7.3};
+        bp_base b = {0.01, 2 * M_PI * 0.4, 0.3, 7.3, NULL};
         double cases[][4] = {{1.14, 0.0, 1.3, 0.0}, {7.99, 0.02, 63.0, 0.3}, {1.56, 0.05, 2.4, 0.25}};
         for (int k = 0; k < 3; ++k) {
             bp_exact_osc o;
@@ -187,7 +187,8 @@ int main(void)
         bp_model *m;
         char err[256];
         bp_model_create(&d, &m, err, sizeof err);
-        const bp_base base = {d.amplitude_m, 2 * M_PI * d.frequency_hz, d.decay_1_s, d.duration_s};
+        const bp_base base = {d.amplitude_m, 2 * M_PI * d.frequency_hz, d.decay_1_s, d.duration_s,
+                              NULL};
         double *y = calloc((size_t)m->layout.n, sizeof(double)), worst = 0.0, scale = 0.0;
         for (int i = 0; i <= 2000; ++i) {
             double t = 0.01 * i;
