@@ -27,8 +27,8 @@ for m in 50 5; do
     "$bpsim" modes --kappa-o 0.05:10:400 --mu-r $m --modes 3 -o "$dir/modes-fig3-mu$m" \
         >/dev/null
 done
-# wall times and the timing columns of compare differ run to run
-find "$dir" -name summary.json -exec sed -i '/"wall_time_s"/d' {} +
+# wall times and the timing columns of compare differ run to run; the checkout's path too
+find "$dir" -name summary.json -exec sed -i -e '/"wall_time_s"/d' -e "s|$here/|REPO/|g" {} +
 find "$dir" -name '*.stdout' -exec sed -i -e "s|$dir|DIR|g" -e 's/, [0-9.]* s\]/]/' {} +
 find "$dir" -name compare.csv -exec sh -c 'for f; do
     awk -F, "NR==1{for(i=1;i<=NF;i++) if(\$i ~ /wall/) w=i} {if(w) \$w=\"\"; print}" OFS=, "$f" >"$f.x" && mv "$f.x" "$f"; done' sh {} +

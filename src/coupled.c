@@ -692,16 +692,14 @@ static int fail(bp_model *m, int rc)
     return rc;
 }
 
-int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
-{
-    return bp_coupled_create_cached(c, NULL, out, err, errlen);
-}
-
 /* With a sweep worker's mode cache (modecache.h): the cantilever set is a shared
  * reference, dropped by the model's usual free call. */
-int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **out, char *err,
-                             size_t errlen)
+static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
 {
+    const bp_case *c = ctx->c;
+    bp_modecache *cache = ctx->cache;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
     *out = NULL;
     if (!c->enabled) {
         snprintf(err, errlen, "model.type = coupled needs the pendulum (pendulum.enabled = "
@@ -905,7 +903,8 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
      * linear model's own reading of the keys */
     cl.initial_angle_rad = cl.initial_rate_rad_s = 0.0;
     char lerr[256];
-    int rc = bp_linear_create(&cl, &C->lin, lerr, sizeof lerr);
+    bp_model_ctx lctx = {.c = &cl, .cache = NULL, .err = lerr, .errlen = sizeof lerr};
+    int rc = bp_model_linear.create(&lctx, &C->lin);
     if (rc) {
         snprintf(err, errlen, "linear reference model: %s", rc == 2 ? lerr : "no memory");
         return fail(m, rc);
@@ -945,3 +944,5 @@ int bp_coupled_create_cached(const bp_case *c, bp_modecache *cache, bp_model **o
     *out = m;
     return 0;
 }
+
+const bp_model_desc bp_model_coupled = {BP_MODEL_COUPLED, "coupled", coupled_create};

@@ -121,7 +121,7 @@ static int delayed_rhs(double t, const double *y, double *ydot, void *user)
     double Fc = D->mp * D->lc * k.rate * k.rate;
     double P;
     if (D->delay_s > 0.0) {
-        int rc = bp_history_eval(m->hist, t - D->delay_s, &P, NULL);
+        int rc = bp_history_eval(m->delay->hist, t - D->delay_s, &P, NULL);
         if (rc)
             return 1;   /* recoverable: CVODE retries with a smaller step */
     } else {
@@ -289,16 +289,14 @@ static int zero_history(double t_s, double *z, double *zdot, void *user)
     return 0;
 }
 
-int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
-{
-    return bp_delayed_create_cached(c, NULL, out, err, errlen);
-}
-
 /* Sweep workers pass their mode cache (modecache.h): the sets are shared references,
  * dropped by delayed_destroy's usual free calls. */
-int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                             size_t errlen)
+static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
 {
+    const bp_case *c = ctx->c;
+    bp_modecache *mc = ctx->cache;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
     *out = NULL;
     bp_model *m = calloc(1, sizeof *m);
     delayed_impl *D = calloc(1, sizeof *D);
@@ -446,7 +444,8 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
     /* the linear reference for dwL, dQ_xxL (the same initial swing, if any) */
     bp_case lc = *c;
     lc.type = BP_MODEL_LINEAR;
-    rc = bp_linear_create(&lc, &D->lin, err, errlen);
+    bp_model_ctx lctx = {.c = &lc, .cache = NULL, .err = err, .errlen = errlen};
+    rc = bp_model_linear.create(&lctx, &D->lin);
     if (rc || !D->lin->exact_state) {
         bp_model_free(m);
         return rc ? rc : 2;
@@ -458,13 +457,15 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
         return -1;
     }
     if (D->delay_s > 0.0) {
-        if (bp_history_create(1, D->delay_s, zero_history, NULL, &m->hist)) {
+        m->delay = calloc(1, sizeof *m->delay);
+        if (!m->delay ||
+            bp_history_create(1, D->delay_s, zero_history, NULL, &m->delay->hist)) {
             bp_model_free(m);
             return -1;
         }
-        m->n_delays = 1;
-        m->delays_s[0] = D->delay_s;
-        m->store = delayed_store;
+        m->delay->n_delays = 1;
+        m->delay->delays_s[0] = D->delay_s;
+        m->delay->store = delayed_store;
     }
     m->ode = (bp_ode){.n = m->layout.n, .rhs = delayed_rhs, .jac = delayed_jac,
                       .pattern = &m->pattern, .user = m};
@@ -485,3 +486,5 @@ int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out,
     *out = m;
     return 0;
 }
+
+const bp_model_desc bp_model_delayed = {BP_MODEL_DELAYED, "delayed", delayed_create};

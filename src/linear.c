@@ -243,14 +243,12 @@ static void linear_destroy(bp_model *m)
     free(L);
 }
 
-int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+static int linear_create(const bp_model_ctx *ctx, bp_model **out)
 {
-    return bp_linear_create_cached(c, NULL, out, err, errlen);
-}
-
-int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                            size_t errlen)
-{
+    const bp_case *c = ctx->c;
+    bp_modecache *mc = ctx->cache;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
     *out = NULL;
     bp_model *m = calloc(1, sizeof *m);
     linear_impl *L = calloc(1, sizeof *L);
@@ -343,3 +341,5 @@ int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, 
     *out = m;
     return 0;
 }
+
+const bp_model_desc bp_model_linear = {BP_MODEL_LINEAR, "linear", linear_create};

@@ -1,36 +1,38 @@
-/* model.c - model factory and the parts every model shares (model.h). */
+/* model.c - the registry of model descriptors and the parts every model shares (model.h). */
 #include "bpsim/model.h"
-
-#include "bpsim/coupled.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 
-int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+static const bp_model_desc *const registry[] = {
+    &bp_model_linear, &bp_model_cable, &bp_model_axial, &bp_model_delayed, &bp_model_coupled,
+};
+
+const bp_model_desc *bp_model_desc_of(bp_model_type t)
 {
-    return bp_model_create_cached(c, NULL, out, err, errlen);
+    for (size_t i = 0; i < sizeof registry / sizeof registry[0]; ++i)
+        if (registry[i]->type == t)
+            return registry[i];
+    return NULL;
 }
 
-int bp_model_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen)
+int bp_model_build(const bp_model_ctx *ctx, bp_model **out)
 {
     *out = NULL;
-    switch (c->type) {
-    case BP_MODEL_LINEAR:
-        return bp_linear_create_cached(c, mc, out, err, errlen);
-    case BP_MODEL_CABLE:
-        return bp_cable_create_cached(c, mc, out, err, errlen);
-    case BP_MODEL_AXIAL:
-        return bp_axial_create_cached(c, mc, out, err, errlen);
-    case BP_MODEL_DELAYED:
-        return bp_delayed_create_cached(c, mc, out, err, errlen);
-    case BP_MODEL_COUPLED:
-        return bp_coupled_create_cached(c, mc, out, err, errlen);
-    default:
-        snprintf(err, errlen, "model.type = %s is not available in this version of bpsim "
-                 "(available: linear, cable, axial, delayed, coupled)", bp_model_name(c->type));
+    const bp_model_desc *d = bp_model_desc_of(ctx->c->type);
+    if (!d) {
+        snprintf(ctx->err, ctx->errlen, "model.type = %s is not available in this version of "
+                 "bpsim (available: linear, cable, axial, delayed, coupled)",
+                 bp_model_name(ctx->c->type));
         return 2;
     }
+    return d->create(ctx, out);
+}
+
+int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+{
+    bp_model_ctx ctx = {.c = c, .cache = NULL, .err = err, .errlen = errlen};
+    return bp_model_build(&ctx, out);
 }
 
 void bp_model_free(bp_model *m)
@@ -39,7 +41,10 @@ void bp_model_free(bp_model *m)
         return;
     if (m->destroy)
         m->destroy(m);
-    bp_history_free(m->hist);
+    if (m->delay) {
+        bp_history_free(m->delay->hist);
+        free(m->delay);
+    }
     bp_jacpattern_free(&m->pattern);
     free(m->breaks_s);
     bp_motion_free(m->motion);

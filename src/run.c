@@ -169,8 +169,9 @@ static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, do
     for (long i = 0; i < n_ev; ++i)
         t_out[i] = ev[i].t;
     dde_ctx x = {.c = c, .m = m, .ev = ev, .row = row, .r = r};
-    bp_dde d = {.ode = &m->ode, .hist = m->hist, .store = m->store, .store_user = m,
-                .n_delays = m->n_delays, .delays_s = m->delays_s,
+    const bp_model_delay *dl = m->delay;
+    bp_dde d = {.ode = &m->ode, .hist = dl->hist, .store = dl->store, .store_user = m,
+                .n_delays = dl->n_delays, .delays_s = dl->delays_s,
                 .n_sources = m->n_breaks, .sources_s = m->breaks_s,
                 .at_source = dde_source, .source_user = m,
                 .output = dde_output, .output_user = &x,
@@ -261,7 +262,7 @@ int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_res
         goto done;
     }
 
-    if (m->hist) {
+    if (m->delay) {
         rc = run_dde(c, m, ev, n_ev, y, row, r, err, errlen);
         goto done;
     }

@@ -322,7 +322,9 @@ int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
         goto out;
     }
     bp_model *m = NULL;
-    int rc = bp_model_create_cached(&c, k && k->reuse_modes ? k->mc : NULL, &m, err, sizeof err);
+    bp_model_ctx ctx = {.c = &c, .cache = k && k->reuse_modes ? k->mc : NULL, .err = err,
+                        .errlen = sizeof err};
+    int rc = bp_model_build(&ctx, &m);
     if (rc) {
         snprintf(status, sizeof status, rc < 0 ? "memory: out of memory building the model"
                                                 : "input: %s", err);

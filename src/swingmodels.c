@@ -172,19 +172,12 @@ static bp_model *swing_model_new(const bp_case *c, int n, const char *name)
     return m;
 }
 
-int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
+static int cable_create(const bp_model_ctx *ctx, bp_model **out)
 {
-    return bp_cable_create_cached(c, NULL, out, err, errlen);
-}
-
-int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen)
-{
-    return bp_axial_create_cached(c, NULL, out, err, errlen);
-}
-
-int bp_cable_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen)
-{
+    const bp_case *c = ctx->c;
+    bp_modecache *mc = ctx->cache;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
     *out = NULL;
     int n = c->cable_modes;
     bp_model *m = swing_model_new(c, n, "cable");
@@ -218,9 +211,12 @@ int bp_cable_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, c
     return 0;
 }
 
-int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen)
+static int axial_create(const bp_model_ctx *ctx, bp_model **out)
 {
+    const bp_case *c = ctx->c;
+    bp_modecache *mc = ctx->cache;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
     *out = NULL;
     int n = c->axial_modes;
     bp_model *m = swing_model_new(c, n, "axial");
@@ -279,3 +275,6 @@ int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, c
     *out = m;
     return 0;
 }
+
+const bp_model_desc bp_model_cable = {BP_MODEL_CABLE, "cable", cable_create};
+const bp_model_desc bp_model_axial = {BP_MODEL_AXIAL, "axial", axial_create};

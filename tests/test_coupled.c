@@ -43,6 +43,14 @@
 #include "support/paper_case.h"
 
 /* the paper case (support/paper_case.h) as type = coupled with cable model cm */
+
+/* The coupled model of case c, whatever c->type says (its descriptor, model.h). */
+static int coupled_create(const bp_case *c, bp_model **m, char *err, size_t errlen)
+{
+    bp_model_ctx ctx = {.c = c, .cache = NULL, .err = err, .errlen = errlen};
+    return bp_model_coupled.create(&ctx, m);
+}
+
 static bp_case paper_case(double ab, bp_cable_model cm)
 {
     bp_case c = bp_test_paper_case(BP_MODEL_COUPLED, ab);
@@ -54,7 +62,7 @@ static bp_model *create(bp_case *c)
 {
     char err[512];
     bp_model *m = NULL;
-    if (bp_test_validate(c) || bp_coupled_create(c, &m, err, sizeof err)) {
+    if (bp_test_validate(c) || coupled_create(c, &m, err, sizeof err)) {
         printf("create: %s\n", err);
         return NULL;
     }
@@ -753,7 +761,7 @@ static void test_initial_swing(void)
         char err[512];
         m = NULL;
         CHECK("spring, theta0' = 20 rad/s (> sqrt(EA/(mp l0)) = 11.3): refused",
-              bp_test_validate(&f) == 0 && bp_coupled_create(&f, &m, err, sizeof err) == 2);
+              bp_test_validate(&f) == 0 && coupled_create(&f, &m, err, sizeof err) == 2);
         printf("       (%s)\n", err);
         bp_model_free(m);
     }
@@ -911,7 +919,7 @@ static void test_interface(void)
     c.enabled = 0;
     bp_model *m = NULL;
     char err[256];
-    CHECK("pendulum.enabled = false is refused", bp_coupled_create(&c, &m, err, sizeof err) == 2);
+    CHECK("pendulum.enabled = false is refused", coupled_create(&c, &m, err, sizeof err) == 2);
 }
 
 static void test_performance(void)

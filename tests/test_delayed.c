@@ -77,10 +77,10 @@ static void jacobian_check(double delay_s)
     /* a generic state: moving pendulum, stretched cable */
     for (int i = 0; i < n; ++i)
         y[i] = 0.01 * sin(1.7 * i + 0.3) * (i < 2 * c.flex_modes ? 3.0 : 0.02);
-    if (m->hist) {
+    if (m->delay) {
         double z = 0.0, zd = 0.0;
-        bp_history_push(m->hist, 0.0, &z, &zd);
-        bp_history_push(m->hist, 2.0, &z, &zd);
+        bp_history_push(m->delay->hist, 0.0, &z, &zd);
+        bp_history_push(m->delay->hist, 2.0, &z, &zd);
     }
     double t = 1.0;
     m->ode.jac(t, y, slots, m);

@@ -175,7 +175,9 @@ static void test_cached_models(void)
         int ok = 1;
         for (int k = 0; k < 3; ++k) {    /* uncached, cached (miss), cached (hit) */
             bp_model *m = NULL;
-            ok &= bp_model_create_cached(&c, k ? mc : NULL, &m, err, sizeof err) == 0;
+            bp_model_ctx ctx = {.c = &c, .cache = k ? mc : NULL, .err = err,
+                                .errlen = sizeof err};
+            ok &= bp_model_build(&ctx, &m) == 0;
             ok &= m && bp_run(&c, m, &r[k], err, sizeof err) == 0;
             bp_model_free(m);
         }

@@ -17,12 +17,7 @@
 #include "bpsim/case.h"
 #include "bpsim/model.h"
 
-/* Build the coupled model of case c (c->type is not looked at).  Returns 0, 2 for a case
- * that cannot be built (message in err), or -1 for no memory. */
-int bp_coupled_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
-/* The same, taking its cantilever modes from a sweep worker's cache (modecache.h). */
-int bp_coupled_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                             size_t errlen);
+/* The model is built through its descriptor bp_model_coupled (model.h). */
 
 /* Mechanical energy of a state (docs/coupled-model.md (14)), J.  Gravity potential is
  * -m g Z with Z measured downward from the undeformed beam tip.  Conserved by the ODE when
@@ -47,7 +42,7 @@ int bp_coupled_energy_of(const bp_model *m, double t, const double *y, bp_couple
  * quasi-static tension T_i = sum_{k >= i} m_k (g cos(theta) + rho_k theta_dot^2) (rho_k:
  * the node's distance from the pivot), so that nothing but the swing starts moving: at
  * theta_dot = 0 the tension g W cos(theta) of the rotated static chain, and for
- * cos(theta) < 0 the segments start slack.  bp_coupled_create applies the case keys
+ * cos(theta) < 0 the segments start slack.  the model's create applies the case keys
  * model.initial_angle_rad / initial_rate_rad_s through this function.  Returns 0, 1 when
  * an elastic cable has no such state (the centrifugal force outgrows EA, or the static
  * stretch exceeds 100 %; y0 is then unchanged), or -1 if m is not coupled. */

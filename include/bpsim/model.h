@@ -17,6 +17,17 @@
 #include "bpsim/solver.h"
 
 typedef struct bp_model bp_model;
+
+/* The optional delayed part of a model (docs/models.md §6): when a model has one, the run
+ * loop integrates it with the DDE driver (dde.h), which fills hist with the stored
+ * quantities of every accepted step and stops on the breaking points of the delays. */
+typedef struct {
+    bp_history *hist;          /* freed by bp_model_free                               */
+    int n_delays;
+    double delays_s[4];
+    bp_dde_store_fn store;     /* the stored quantities of a state (user = the model) */
+} bp_model_delay;
+
 struct bp_model {
     const char *name;          /* "linear", ...                                     */
     bp_layout layout;
@@ -41,45 +52,48 @@ struct bp_model {
     int (*exact_state)(bp_model *m, double t, double *y);
     void (*destroy)(bp_model *m);
     void *impl;
-    /* delay models only (hist != NULL): the run loop uses the DDE driver (dde.h) */
-    bp_history *hist;          /* owned by the model, freed by bp_model_free          */
-    int n_delays;
-    double delays_s[4];
-    bp_dde_store_fn store;     /* the stored quantities of a state (user = the model) */
+    bp_model_delay *delay;     /* delayed terms (NULL: none); owned by the model       */
 };
 
-/* Build the model the case asks for.  Returns 0, 2 for a case that cannot be built
- * (message in err), or -1 for no memory. */
+/* What building a model needs: the validated case, a sweep worker's mode cache (modecache.h;
+ * NULL: every eigenset is computed afresh, with the same result bit for bit) and the buffer
+ * for the message of a case that cannot be built. */
+typedef struct {
+    const bp_case *c;
+    bp_modecache *cache;
+    char *err;
+    size_t errlen;
+} bp_model_ctx;
+
+/* One model, in the style of GSL's step types: each model file exports one const
+ * descriptor, and bp_model_build finds it by model.type (docs/architecture.md).
+ * create: build the model of ctx->c (whose type it does not look at); 0, 2 for a case
+ * that cannot be built (message in ctx->err) or -1 for no memory. */
+typedef struct {
+    bp_model_type type;
+    const char *name;
+    int (*create)(const bp_model_ctx *ctx, bp_model **out);
+} bp_model_desc;
+
+extern const bp_model_desc bp_model_linear;   /* linear.c                                */
+extern const bp_model_desc bp_model_cable;    /* swingmodels.c: cable + tip mass         */
+extern const bp_model_desc bp_model_axial;    /* swingmodels.c: beam-cable extension     */
+extern const bp_model_desc bp_model_delayed;  /* delayed.c: the paper's delayed coupling */
+extern const bp_model_desc bp_model_coupled;  /* coupled.c: the fully coupled model      */
+
+/* The descriptor of model.type t, or NULL when this build has none. */
+const bp_model_desc *bp_model_desc_of(bp_model_type t);
+
+/* Build the model ctx->c->type names.  Returns 0, 2 (message in ctx->err) or -1. */
+int bp_model_build(const bp_model_ctx *ctx, bp_model **out);
+/* The same without a mode cache. */
 int bp_model_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
-/* The same with the eigensets taken from, and added to, the mode cache mc (modecache.h;
- * NULL: bp_model_create).  The model holds references to cached sets and drops them in
- * bp_model_free; the result is bit-for-bit the model bp_model_create builds.  Used by the
- * linear, cable and axial models; the delayed and coupled models (delayed.c, coupled.c)
- * compute their own sets. */
-int bp_model_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen);
 void bp_model_free(bp_model *m);
 
-/* The linear beam-pendulum model (linear.c); mc may be NULL. */
-int bp_linear_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
-int bp_linear_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                            size_t errlen);
-/* The prescribed-swing axial subsystems (swingmodels.c): cable + tip mass, and the
- * coupled beam-cable extension; mc may be NULL. */
-int bp_cable_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
-int bp_axial_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
-int bp_cable_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen);
-int bp_axial_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                           size_t errlen);
-/* The paper's delayed cable coupling (delayed.c). */
-int bp_delayed_create(const bp_case *c, bp_model **out, char *err, size_t errlen);
 /* The flexural block's initial state (comoving / rest, plus model.initial_angle_rad and
  * initial_rate_rad_s) in y0, and N_bj/N_jj in nb_over_njj; shared by the linear and
  * delayed models (linear.c).  Returns 0 or -1 (no memory, or a swing without pendulum). */
 int bp_linear_initial_state(const bp_case *c, const bp_flexmodes *modes, double *nb_over_njj,
                             double fd0, const bp_layout *lay, double *y0);
-int bp_delayed_create_cached(const bp_case *c, bp_modecache *mc, bp_model **out, char *err,
-                             size_t errlen);
 
 #endif
