@@ -27,7 +27,7 @@ int main(int argc, char **argv)
     const char *name = argv[1];
     if (!strcmp(name, "help") || !strcmp(name, "--help") || !strcmp(name, "-h")) {
         cli_print_overview(stdout);
-        return CLI_EXIT_OK;
+        return cli_close_stdout("help", CLI_EXIT_OK);
     }
     for (const cli_command *const *c = cli_commands; *c; ++c) {
         if (strcmp((*c)->name, name))
@@ -36,7 +36,8 @@ int main(int argc, char **argv)
          * finished point for --resume) */
         if ((*c)->catch_signals)
             bp_outset_catch_signals();
-        return cli_main(*c, argc - 2, argv + 2);
+        cli_stdout_init();
+        return cli_close_stdout(name, cli_main(*c, argc - 2, argv + 2));
     }
     fprintf(stderr, "bpsim: unknown command '%s'\n", name);
     cli_print_overview(stderr);

@@ -188,6 +188,24 @@ for c in run modes compare sweep merge converge keys; do
   [ -z "$miss" ] && ok "docs/cli.md lists every option of $c" || bad "docs/cli.md lacks $c:$miss"
 done
 
+# standard output is an output like the files: a full disk or a closed stdout is an error
+# (exit 4) with its reason; a reader that leaves early (| head) is not
+for c in "keys" "modes $good --modes 3" "run $good -o $tmp/so-run" \
+         "compare $good --models linear -o $tmp/so-cmp" \
+         "converge $good --rtol 1e-3 --methods bdf --solvers dense --no-plot -o $tmp/so-cv"; do
+  expect 4 "cannot write to standard output: No space left on device" "${c%% *} > /dev/full" -- \
+    sh -c "exec \"\$0\" $c > /dev/full" "$BPSIM"
+done
+expect 4 "cannot write to standard output: Bad file descriptor" "modes with stdout closed" -- \
+  sh -c 'exec "$0" modes "$1" >&-' "$BPSIM" "$good"
+expect 0 "" "help > /dev/null" -- "$BPSIM" help
+{ sleep 0.3; "$BPSIM" keys; echo $? > "$tmp/pipe-rc"; } 2>"$tmp/pipe-err" | true
+[ ! -s "$tmp/pipe-err" ] && ok "keys | (a reader that left): no message (exit $(cat "$tmp/pipe-rc"), SIGPIPE)" ||
+  bad "keys | true: $(head -c 200 "$tmp/pipe-err")"
+( trap '' PIPE; { sleep 0.3; "$BPSIM" keys; echo $? > "$tmp/pipe-rc"; } 2>"$tmp/pipe-err" | true )
+[ ! -s "$tmp/pipe-err" ] && [ "$(cat "$tmp/pipe-rc")" = 0 ] && ok "keys | true with SIGPIPE ignored: EPIPE is not an error (exit 0)" ||
+  bad "EPIPE: exit $(cat "$tmp/pipe-rc"), $(head -c 200 "$tmp/pipe-err")"
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then

@@ -128,6 +128,13 @@ extern const cli_command cli_cmd_run, cli_cmd_modes, cli_cmd_compare, cli_cmd_sw
  * the error on stderr.  Returns 0 or CLI_EXIT_BADINPUT. */
 int cli_load_case(const char *cmd, const char *path, int n_set, const char *const *set,
                   int modes_only, bp_case *c);
+/* Standard output is checked like every other output: cli_stdout_init() at start-up,
+ * cli_close_stdout() at the end flushes and closes it; a failed write (a full disk, a
+ * closed stdout) is reported with its reason and turns an exit status of 0 into
+ * CLI_EXIT_IO.  EPIPE (the reader left, `| head` with SIGPIPE ignored) is not an error;
+ * with SIGPIPE at its default the process ends silently as usual. */
+void cli_stdout_init(void);
+int cli_close_stdout(const char *cmd, int rc);
 /* "bpsim CMD: out of memory" on stderr; returns CLI_EXIT_NOMEM. */
 int cli_nomem(const char *cmd);
 

@@ -1,5 +1,8 @@
 /* common.c - helpers shared by the subcommands (cli.h). */
+#include <errno.h>
 #include <stdio.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 
@@ -19,4 +22,35 @@ int cli_nomem(const char *cmd)
 {
     fprintf(stderr, "bpsim %s: out of memory\n", cmd);
     return CLI_EXIT_NOMEM;
+}
+
+void cli_stdout_init(void)
+{
+    /* one buffer for a whole table: a write error then shows at the final flush, where
+     * its errno is still known (a terminal stays line-buffered) */
+    if (!isatty(STDOUT_FILENO))
+        setvbuf(stdout, NULL, _IOFBF, 1 << 16);
+}
+
+int cli_close_stdout(const char *cmd, int rc)
+{
+    int failed = ferror(stdout) != 0, err = 0;
+    errno = 0;
+    if (fflush(stdout) != 0) {
+        failed = 1;
+        err = errno;
+    }
+    errno = 0;
+    /* a closed stdout nothing was written to is not an error (EBADF at fclose) */
+    if (fclose(stdout) != 0 && !failed && errno != EBADF) {
+        failed = 1;
+        err = errno;
+    }
+    if (!failed || err == EPIPE)   /* the reader left (| head): not an error */
+        return rc;
+    if (err)
+        fprintf(stderr, "bpsim %s: cannot write to standard output: %s\n", cmd, strerror(err));
+    else
+        fprintf(stderr, "bpsim %s: cannot write to standard output (a write failed)\n", cmd);
+    return rc ? rc : CLI_EXIT_IO;
 }
