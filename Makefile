@@ -77,7 +77,9 @@ endif
 
 .PHONY: all deps deps-qa run check test sanitize valgrind bench fuzz fuzz-replay clean plots \
         install uninstall
-all: $(BIN) $(SO) $(TEST_BIN)
+# an LD_PRELOAD library that makes large allocations fail (out-of-memory tests)
+FAILALLOC = $(BUILD)/tests/failalloc.so
+all: $(BIN) $(SO) $(TEST_BIN) $(FAILALLOC)
 
 # Quality-gate tools (make valgrind, make fuzz), installed by those targets when missing.
 DEB_PKGS_QA = valgrind clang libclang-rt-14-dev
@@ -111,6 +113,8 @@ $(BIN): $(CLI_OBJ) $(LIB)
 $(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ -Itests $(CFLAGS) $< $(SUP_OBJ) $(LIB) \
 	  $(LDLIBS) -o $@
+$(FAILALLOC): tests/preload/failalloc.c | $(BUILD)/tests
+	$(CC) -std=c11 -O2 -fPIC -shared $(WARN) $< -o $@ -ldl
 $(BUILD)/obj $(BUILD)/obj/cli $(BUILD)/obj/support $(BUILD)/tests:
 	mkdir -p $@
 -include $(DEPS)
@@ -136,12 +140,12 @@ check: deps
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory test
 
-test: $(BIN) $(SO) $(RUN_BIN)
+test: $(BIN) $(SO) $(RUN_BIN) $(FAILALLOC)
 	@fail=0; for t in $(RUN_BIN); do \
 	  echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; \
 	done; \
 	for s in $(RUN_SH); do \
-	  echo "== $$s"; BPSIM=$(BIN) BPSIM_XCFLAGS="$(XCFLAGS)" sh $$s || \
+	  echo "== $$s"; BPSIM=$(BIN) BPSIM_XCFLAGS="$(XCFLAGS)" BP_FAILALLOC=$(FAILALLOC) sh $$s || \
 	    { echo "FAILED: $$s"; fail=1; }; \
 	done; \
 	if [ $$fail -ne 0 ]; then echo "bpsim: some tests FAILED"; exit 1; fi; \

@@ -206,6 +206,30 @@ expect 0 "" "help > /dev/null" -- "$BPSIM" help
 [ ! -s "$tmp/pipe-err" ] && [ "$(cat "$tmp/pipe-rc")" = 0 ] && ok "keys | true with SIGPIPE ignored: EPIPE is not an error (exit 0)" ||
   bad "EPIPE: exit $(cat "$tmp/pipe-rc"), $(head -c 200 "$tmp/pipe-err")"
 
+# out of memory is its own message and exit status (5), never a truncated table: every
+# allocation larger than 1 MB fails (tests/preload/failalloc.c, LD_PRELOAD; under
+# AddressSanitizer, which owns malloc, its own max_allocation_size_mb)
+fa=${BP_FAILALLOC:-$(dirname "$BPSIM")/tests/failalloc.so}
+case ${BPSIM_XCFLAGS:-} in
+  *sanitize=address*) oom() { ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=1 "$@"; } ;;
+  *) oom() { env BP_FAILALLOC_OVER=1000000 LD_PRELOAD="$fa" "$@"; } ;;
+esac
+if [ -f "$fa" ]; then
+  expect 5 "bpsim modes: out of memory" "modes --kappa-o sweep out of memory" -- \
+    oom "$BPSIM" modes --kappa-o 0.05:10:12000 --mu-r 5 --modes 3 -o "$tmp/oom1"
+  [ -e "$tmp/oom1/modes_sweep.csv" ] && bad "a truncated modes_sweep.csv was written" || ok "no truncated modes_sweep.csv"
+  expect 5 "bpsim modes: out of memory" "modes shapes out of memory" -- \
+    oom "$BPSIM" modes "$good" --set output.shape_points=100000 -o "$tmp/oom2"
+  [ -e "$tmp/oom2/shapes.csv" ] && bad "a truncated shapes.csv was written" || ok "no truncated shapes.csv"
+  expect 5 "out of memory" "run out of memory" -- oom "$BPSIM" run "$good" --set output.dt_s=1e-5 -o "$tmp/oom3"
+  expect 5 "linear .*out of memory" "compare out of memory" -- \
+    oom "$BPSIM" compare "$good" --models linear --set output.dt_s=1e-5 -o "$tmp/oom4"
+  expect 5 "out of memory" "converge out of memory" -- oom "$BPSIM" converge "$good" --rtol 1e-3 \
+    --methods bdf --solvers dense --set output.dt_s=1e-5 --no-plot -o "$tmp/oom5"
+else
+  bad "$fa not built (make all builds it)"
+fi
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then

@@ -104,7 +104,9 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
         dvals[0] = base.delay_s;
     }
     variant *v = calloc(MAX_VARIANTS, sizeof *v);
-    int nv = 0, ref = -1;
+    if (!v)
+        return cli_nomem("compare");
+    int nv = 0, ref = -1, nomem = 0;
     for (int i = 0; i < nm; ++i) {
         bp_model_type t;
         if (!strcmp(mlist[i], "linear")) t = BP_MODEL_LINEAR;
@@ -172,6 +174,10 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
             }
             v[i].ok = 1;
         } else {
+            if (rc < 0) {
+                snprintf(v[i].err, sizeof v[i].err, "out of memory");
+                nomem = 1;
+            }
             ++failures;
         }
         bp_model_free(m);
@@ -252,7 +258,8 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);
     free(v);
-    return failures < 0 ? CLI_EXIT_IO : failures ? CLI_EXIT_SOLVER : CLI_EXIT_OK;
+    return failures < 0 ? CLI_EXIT_IO : nomem ? CLI_EXIT_NOMEM : failures ? CLI_EXIT_SOLVER
+                                                                    : CLI_EXIT_OK;
 }
 
 const cli_command cli_cmd_compare = {

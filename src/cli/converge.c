@@ -151,7 +151,7 @@ static void do_run(const conv_args *a, conv_run *run, const char *modes_key)
         char e[1024];
         snprintf(e, sizeof e, "%s", rc < 0 ? "out of memory" : run->err);
         snprintf(run->err, sizeof run->err, "input: %.1000s", e);
-        run->rc = CLI_EXIT_BADINPUT;
+        run->rc = rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_BADINPUT;
         return;
     }
     char e[1024] = "";
@@ -161,7 +161,7 @@ static void do_run(const conv_args *a, conv_run *run, const char *modes_key)
     if (rc) {
         snprintf(run->err, sizeof run->err, "%s: %.1000s", rc == 2 ? "input" : "solver",
                  rc < 0 ? "out of memory" : e);
-        run->rc = rc == 2 ? CLI_EXIT_BADINPUT : CLI_EXIT_SOLVER;
+        run->rc = rc == 2 ? CLI_EXIT_BADINPUT : rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_SOLVER;
         return;
     }
     run->rc = 0;
@@ -461,7 +461,7 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     if (ref.rc) {
         fprintf(stderr, "bpsim converge: the reference run failed: %s\n", ref.err);
         run_free(&ref);
-        return ref.rc == CLI_EXIT_BADINPUT ? CLI_EXIT_BADINPUT : CLI_EXIT_SOLVER;
+        return ref.rc == CLI_EXIT_BADINPUT || ref.rc == CLI_EXIT_NOMEM ? ref.rc : CLI_EXIT_SOLVER;
     }
     int n_out = 0;
     if (a.outputs) {
@@ -510,7 +510,8 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
                 run.rtol = rtols[k];
                 run.atol = a.atol_scale > 0 ? fmax(1e-300, a.atol_scale * rtols[k]) : NAN;
                 do_run(&a, &run, modes_key);
-                oom = add_rows(&R, "rtol", &run, 0, &ref, n_out, outs) != 0;
+                oom = add_rows(&R, "rtol", &run, 0, &ref, n_out, outs) != 0 ||
+                      run.rc == CLI_EXIT_NOMEM;
                 run_free(&run);
             }
     }
@@ -538,6 +539,7 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
                      "each count with the same settings", first_solver, ref_rtol, mmax,
                      modes_key);
         tb_printf(&T, "# modes ladder reference: %s\n", mref_text);
+        oom = mref.rc == CLI_EXIT_NOMEM;
         if (mref.rc) {
             tb_printf(&T, "# modes ladder skipped: its reference failed: %s\n", mref.err);
         } else {
@@ -547,17 +549,17 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
                 run.have = 0;
                 run.modes = modes_list[i];
                 do_run(&a, &run, modes_key);
-                oom = add_rows(&R, "modes", &run, modes_list[i], &mref, n_out, outs) != 0;
+                oom = add_rows(&R, "modes", &run, modes_list[i], &mref, n_out, outs) != 0 ||
+                      run.rc == CLI_EXIT_NOMEM;
                 run_free(&run);
             }
         }
         run_free(&mref);
     }
-    if (oom) {
-        fprintf(stderr, "bpsim converge: out of memory\n");
+    if (oom || T.bad) {
         free(R.rows);
         free(T.s);
-        return CLI_EXIT_IO;
+        return cli_nomem("converge");
     }
 
     /* the table */
@@ -611,8 +613,7 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     else snprintf(dir, sizeof dir, "out/%s-converge", c.name);
     int rc = 0;
     if (T.bad || S.bad) {
-        fprintf(stderr, "bpsim converge: out of memory\n");
-        rc = CLI_EXIT_IO;
+        rc = cli_nomem("converge");
     } else {
         fputs(T.s, stdout);
         fflush(stdout);

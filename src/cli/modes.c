@@ -66,6 +66,85 @@ static int parse_range(const char *spec, double *a, double *b, int *n)
     return 0;
 }
 
+/* A table whose columns are named fixed[0..n_fixed), then
+ * stem[q]_k for k = 1..n_per and each of the n_stem stems.  Returns 0 or -1 (memory). */
+static int table_named(bp_table *t, int n_fixed, const char *const *fixed, int n_stem,
+                       const char *const *stem, int n_per)
+{
+    int nc = n_fixed + n_stem * n_per;
+    const char **names = calloc((size_t)nc, sizeof *names);
+    char (*buf)[48] = calloc((size_t)nc, sizeof *buf);
+    int rc = -1;
+    if (names && buf) {
+        for (int i = 0; i < n_fixed; ++i) names[i] = fixed[i];
+        for (int k = 0; k < n_per; ++k)
+            for (int q = 0; q < n_stem; ++q) {
+                int i = n_fixed + n_stem * k + q;
+                snprintf(buf[i], sizeof buf[i], "%s_%d", stem[q], k + 1);
+                names[i] = buf[i];
+            }
+        rc = bp_table_init(t, nc, names);
+    } else {
+        memset(t, 0, sizeof *t);
+    }
+    free(names);
+    free(buf);
+    return rc;
+}
+
+/* Write the tables t[0..n) as DIR/name[k] atomically (one output set); returns 0 or
+ * CLI_EXIT_IO. */
+static int write_tables(int n, const bp_table *const *t, const char *dir,
+                        const char *const *name)
+{
+    char err[1024];
+    bp_outset o = {0};
+    int bad = bp_mkdir_p(dir, err, sizeof err);
+    for (int k = 0; k < n && !bad; ++k)
+        bad = bp_table_write_csv(t[k], bp_outset_add(&o, dir, name[k]), err, sizeof err);
+    if (bad || bp_outset_commit(&o, err, sizeof err)) {
+        bp_outset_abort(&o);
+        fprintf(stderr, "bpsim: %s\n", err);
+        return CLI_EXIT_IO;
+    }
+    return 0;
+}
+
+static int write_table(const bp_table *t, const char *dir, const char *name)
+{
+    return write_tables(1, &t, dir, &name);
+}
+
+/* The --kappa-o sweep's rows into t; returns 0, CLI_EXIT_SOLVER or CLI_EXIT_NOMEM. */
+static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, int nm)
+{
+    double *row = calloc((size_t)t->ncols, sizeof(double));
+    if (!row)
+        return cli_nomem("modes");
+    int rc = 0;
+    for (int i = 0; i < np && !rc; ++i) {
+        double ko = np == 1 ? k0 : k0 + (k1 - k0) * i / (np - 1);
+        bp_flexmodes *m;
+        if (bp_flexmodes_create_nd(ko, mu_r, nm, &m)) {
+            fprintf(stderr, "bpsim: modes failed at kappa_o = %g\n", ko);
+            rc = CLI_EXIT_SOLVER;
+            break;
+        }
+        row[0] = ko;
+        row[1] = mu_r;
+        for (int j = 0; j < nm; ++j) {
+            double mr[8];
+            mode_row(m, j, mr);
+            memcpy(row + 2 + 4 * j, mr + 2, 4 * sizeof(double));
+        }
+        bp_flexmodes_free(m);
+        if (bp_table_add_row(t, row))
+            rc = cli_nomem("modes");
+    }
+    free(row);
+    return rc;
+}
+
 static int cmd_modes_sweep(const modes_args *a)
 {
     double k0, k1;
@@ -80,77 +159,21 @@ static int cmd_modes_sweep(const modes_args *a)
         return CLI_EXIT_BADINPUT;
     }
     int nm = a->n_modes ? a->n_modes : 3;
-    int nc = 2 + 4 * nm;
-    char **names = calloc((size_t)nc, sizeof(char *));
-    const char *stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx"};
-    names[0] = strdup("kappa_o");
-    names[1] = strdup("mu_r");
-    for (int j = 0; j < nm; ++j)
-        for (int q = 0; q < 4; ++q) {
-            char buf[64];
-            snprintf(buf, sizeof buf, "%s_%d", stem[q], j + 1);
-            names[2 + 4 * j + q] = strdup(buf);
-        }
+    static const char *const fixed[] = {"kappa_o", "mu_r"};
+    static const char *const stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx",
+                                       "log10_yp_over_wmx"};
     bp_table t;
-    bp_table_init(&t, nc, (const char *const *)names);
-    for (int i = 0; i < nc; ++i) free(names[i]);
-    free(names);
-    double *row = calloc((size_t)nc, sizeof(double));
-    int rc = 0;
-    for (int i = 0; i < np && !rc; ++i) {
-        double ko = np == 1 ? k0 : k0 + (k1 - k0) * i / (np - 1);
-        bp_flexmodes *m;
-        if (bp_flexmodes_create_nd(ko, a->mu_r, nm, &m)) {
-            fprintf(stderr, "bpsim: modes failed at kappa_o = %g\n", ko);
-            rc = CLI_EXIT_SOLVER;
-            break;
-        }
-        row[0] = ko;
-        row[1] = a->mu_r;
-        for (int j = 0; j < nm; ++j) {
-            double mr[8];
-            mode_row(m, j, mr);
-            row[2 + 4 * j] = mr[2];
-            row[3 + 4 * j] = mr[3];
-            row[4 + 4 * j] = mr[4];
-            row[5 + 4 * j] = mr[5];
-        }
-        bp_table_add_row(&t, row);
-        bp_flexmodes_free(m);
-    }
-    free(row);
+    int rc = table_named(&t, 2, fixed, 4, stem, nm) ? cli_nomem("modes")
+                                                     : sweep_rows(&t, k0, k1, np, a->mu_r, nm);
     if (!rc) {
-        char dir[1100], err[1024];
-        snprintf(dir, sizeof dir, "%s", a->out_dir ? a->out_dir : "out/modes-sweep");
-        bp_outset o = {0};
-        if (bp_mkdir_p(dir, err, sizeof err) ||
-            bp_table_write_csv(&t, bp_outset_add(&o, dir, "modes_sweep.csv"), err, sizeof err) ||
-            bp_outset_commit(&o, err, sizeof err)) {
-            bp_outset_abort(&o);
-            fprintf(stderr, "bpsim: %s\n", err);
-            rc = CLI_EXIT_IO;
-        } else {
-            printf("bpsim: %d points, mu_r = %g, %d modes -> %s/modes_sweep.csv\n", np, a->mu_r,
-                   nm, dir);
-        }
+        const char *dir = a->out_dir ? a->out_dir : "out/modes-sweep";
+        rc = write_table(&t, dir, "modes_sweep.csv");
+        if (!rc)
+            printf("bpsim: %d points, mu_r = %g, %d modes -> %s/modes_sweep.csv\n", np,
+                   a->mu_r, nm, dir);
     }
     bp_table_free(&t);
     return rc;
-}
-
-/* Write table t as DIR/name atomically; returns 0 or CLI_EXIT_IO. */
-static int write_table(const bp_table *t, const char *dir, const char *name)
-{
-    char err[1024];
-    bp_outset o = {0};
-    if (bp_mkdir_p(dir, err, sizeof err) ||
-        bp_table_write_csv(t, bp_outset_add(&o, dir, name), err, sizeof err) ||
-        bp_outset_commit(&o, err, sizeof err)) {
-        bp_outset_abort(&o);
-        fprintf(stderr, "bpsim: %s\n", err);
-        return CLI_EXIT_IO;
-    }
-    return 0;
 }
 
 static int need_cable(const bp_case *c)
@@ -176,18 +199,23 @@ static int cmd_modes_cable(const modes_args *a, const bp_case *c)
         return CLI_EXIT_SOLVER;
     }
     static const char *const cols[] = {"mode", "omega_rad_s", "k_lc", "Njj", "Nbj"};
-    printf("# cable modes of %s: rho_c Ac lc/mp = %.6g, c = %.6g m/s, N_cbj %s\n", c->name,
-           m->mass_ratio, m->wave_speed_m_s,
-           c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
-    printf("%4s %14s %12s %12s %14s\n", "mode", "omega_rad_s", "k_lc", "Njj_kg", "Nbj_s2");
     bp_table t;
-    bp_table_init(&t, 5, cols);
-    for (int j = 0; j < nm; ++j) {
+    int rc = bp_table_init(&t, 5, cols) ? cli_nomem("modes") : 0;
+    for (int j = 0; j < nm && !rc; ++j) {
         double row[5] = {j + 1, m->omega_rad_s[j], m->k_lc[j], m->Njj_kg[j], m->Nbj_s2[j]};
-        bp_table_add_row(&t, row);
-        printf("%4d %14.8g %12.8f %12.6g %14.6g\n", j + 1, row[1], row[2], row[3], row[4]);
+        if (bp_table_add_row(&t, row))
+            rc = cli_nomem("modes");
     }
-    int rc = a->out_dir ? write_table(&t, a->out_dir, "cable_modes.csv") : 0;
+    if (!rc) {
+        printf("# cable modes of %s: rho_c Ac lc/mp = %.6g, c = %.6g m/s, N_cbj %s\n", c->name,
+               m->mass_ratio, m->wave_speed_m_s,
+               c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+        printf("%4s %14s %12s %12s %14s\n", "mode", "omega_rad_s", "k_lc", "Njj_kg", "Nbj_s2");
+        for (int j = 0; j < nm; ++j)
+            printf("%4d %14.8g %12.8f %12.6g %14.6g\n", j + 1, bp_table_at(&t, j, 1),
+                   bp_table_at(&t, j, 2), bp_table_at(&t, j, 3), bp_table_at(&t, j, 4));
+        rc = a->out_dir ? write_table(&t, a->out_dir, "cable_modes.csv") : 0;
+    }
     bp_table_free(&t);
     bp_cablemodes_free(m);
     return rc;
@@ -208,20 +236,115 @@ static int cmd_modes_axial(const modes_args *a, const bp_case *c)
         return CLI_EXIT_SOLVER;
     }
     static const char *const cols[] = {"mode", "omega_rad_s", "Njj", "Nbj"};
-    printf("# coupled beam-cable extensional modes of %s: EbAb = %.6g N, N_ebj %s\n", c->name,
-           m->bar_EA_N, c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
-    printf("%4s %14s %12s %14s %12s\n", "mode", "omega_rad_s", "Njj_kg", "Nbj_s2", "bar_share");
     bp_table t;
-    bp_table_init(&t, 4, cols);
-    for (int j = 0; j < nm; ++j) {
+    int rc = bp_table_init(&t, 4, cols) ? cli_nomem("modes") : 0;
+    for (int j = 0; j < nm && !rc; ++j) {
         double row[4] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j], m->Nbj_s2[j]};
-        bp_table_add_row(&t, row);
-        printf("%4d %14.8g %12.6g %14.6g %12.4f\n", j + 1, row[1], row[2], row[3],
-               m->bar_mass_fraction[j]);
+        if (bp_table_add_row(&t, row))
+            rc = cli_nomem("modes");
     }
-    int rc = a->out_dir ? write_table(&t, a->out_dir, "axial_modes.csv") : 0;
+    if (!rc) {
+        printf("# coupled beam-cable extensional modes of %s: EbAb = %.6g N, N_ebj %s\n",
+               c->name, m->bar_EA_N,
+               c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
+        printf("%4s %14s %12s %14s %12s\n", "mode", "omega_rad_s", "Njj_kg", "Nbj_s2",
+               "bar_share");
+        for (int j = 0; j < nm; ++j)
+            printf("%4d %14.8g %12.6g %14.6g %12.4f\n", j + 1, bp_table_at(&t, j, 1),
+                   bp_table_at(&t, j, 2), bp_table_at(&t, j, 3), m->bar_mass_fraction[j]);
+        rc = a->out_dir ? write_table(&t, a->out_dir, "axial_modes.csv") : 0;
+    }
     bp_table_free(&t);
     bp_axialmodes_free(m);
+    return rc;
+}
+
+/* The beam-pendulum eigenset of case c (nm modes) into *m; 0 or an exit status. */
+static int flex_eigenset(const bp_case *c, int nm, bp_flexmodes **m)
+{
+    *m = NULL;
+    if (!c->nondimensional && !isfinite(c->EI_Nm2)) {
+        fprintf(stderr, "bpsim: %s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
+                "modes (use --cable or --axial for the axial subsystems)\n", c->path);
+        return CLI_EXIT_BADINPUT;
+    }
+    int rc;
+    if (c->nondimensional) {
+        rc = bp_flexmodes_create_nd(c->kappa_o, c->enabled ? c->mu_r : INFINITY, nm, m);
+    } else {
+        bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m, c->mass_kg,
+                             c->cable_length_m, c->g_m_s2, c->enabled};
+        rc = bp_flexmodes_create(&fp, nm, m);
+    }
+    if (rc) {
+        fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c->path);
+        return CLI_EXIT_SOLVER;
+    }
+    return 0;
+}
+
+/* The mode shapes sampled at np points along the beam, then the pendulum mass at
+ * x = lb + lc (amplitude Y_j), into sh; returns 0 or CLI_EXIT_NOMEM. */
+static int shape_rows(const bp_flexmodes *m, int nm, int np, bp_table *sh)
+{
+    static const char *const fixed[] = {"x_m"};
+    static const char *const stem[] = {"psi"};
+    double *row = calloc((size_t)nm + 1, sizeof(double));
+    int rc = !row || table_named(sh, 1, fixed, 1, stem, nm) ? -1 : 0;
+    double L = m->p.length_m;
+    for (int i = 0; i <= np && !rc; ++i) {
+        row[0] = i < np ? L * i / (np - 1) : L + m->p.cable_length_m;
+        for (int j = 0; j < nm; ++j)
+            row[j + 1] = i < np ? bp_flexmodes_psi(m, j, row[0], 0) : m->Y_m[j];
+        rc = bp_table_add_row(sh, row);
+    }
+    free(row);
+    return rc ? cli_nomem("modes") : 0;
+}
+
+static void print_flex(const bp_case *c, const bp_flexmodes *m, const bp_table *t)
+{
+    printf("# beam-pendulum modes of %s: kappa_o = %.6g, mu_r = %.6g, omega_o = %.6g rad/s%s\n",
+           c->name, m->kappa_o, m->mu_r, m->omega_o_rad_s,
+           c->nondimensional ? " (nondimensional: lb = mb = omega_o = 1, N in units of mb lb)"
+                             : "");
+    printf("%4s %14s %11s %13s %11s %17s %12s %12s\n", "mode", "omega_rad_s", "w_tilde",
+           "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx", "Njj_kg", "Nbj_kg");
+    for (long j = 0; j < t->nrows; ++j) {
+        const double *r = t->data + j * t->ncols;
+        printf("%4ld %14.8g %11.6f %13.6f %11.6f %17.6f %12.6g %12.6g\n", j + 1, r[1], r[2],
+               r[3], r[4], r[5], r[6], r[7]);
+    }
+}
+
+/* bpsim modes CASE: the beam-pendulum eigenset (docs/models.md §2). */
+static int cmd_modes_flex(const modes_args *a, const bp_case *c)
+{
+    int nm = a->n_modes ? a->n_modes : c->flex_modes;
+    bp_flexmodes *m;
+    int rc = flex_eigenset(c, nm, &m);
+    if (rc)
+        return rc;
+    bp_table t, sh;
+    memset(&sh, 0, sizeof sh);
+    rc = bp_table_init(&t, 8, mode_cols) ? cli_nomem("modes") : 0;
+    for (int j = 0; j < nm && !rc; ++j) {
+        double row[8];
+        mode_row(m, j, row);
+        if (bp_table_add_row(&t, row))
+            rc = cli_nomem("modes");
+    }
+    if (!rc && a->out_dir)
+        rc = shape_rows(m, nm, c->shape_points, &sh);
+    if (!rc) {
+        print_flex(c, m, &t);
+        static const char *const names[] = {"modes.csv", "shapes.csv"};
+        const bp_table *tabs[] = {&t, &sh};
+        rc = a->out_dir ? write_tables(2, tabs, a->out_dir, names) : 0;
+    }
+    bp_table_free(&sh);
+    bp_table_free(&t);
+    bp_flexmodes_free(m);
     return rc;
 }
 
@@ -243,80 +366,7 @@ static int modes_main(const cli_command *cmd, int npos, char **pos, void *args)
         return cmd_modes_cable(a, &c);
     if (a->axial)
         return cmd_modes_axial(a, &c);
-    if (!c.nondimensional && !isfinite(c.EI_Nm2)) {
-        fprintf(stderr, "bpsim: %s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
-                "modes (use --cable or --axial for the axial subsystems)\n", c.path);
-        return CLI_EXIT_BADINPUT;
-    }
-    int nm = a->n_modes ? a->n_modes : c.flex_modes;
-    if (nm < 1 || nm > 200)
-        return CLI_EXIT_BADINPUT;
-    bp_flexmodes *m = NULL;
-    if (c.nondimensional) {
-        rc = bp_flexmodes_create_nd(c.kappa_o, c.enabled ? c.mu_r : INFINITY, nm, &m);
-    } else {
-        bp_flex_params fp = {c.EI_Nm2, c.length_m, c.mass_per_length_kg_m, c.mass_kg,
-                             c.cable_length_m, c.g_m_s2, c.enabled};
-        rc = bp_flexmodes_create(&fp, nm, &m);
-    }
-    if (rc) {
-        fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c.path);
-        return CLI_EXIT_SOLVER;
-    }
-    printf("# beam-pendulum modes of %s: kappa_o = %.6g, mu_r = %.6g, omega_o = %.6g rad/s%s\n",
-           c.name, m->kappa_o, m->mu_r, m->omega_o_rad_s,
-           c.nondimensional ? " (nondimensional: lb = mb = omega_o = 1, N in units of mb lb)"
-                            : "");
-    printf("%4s %14s %11s %13s %11s %17s %12s %12s\n", "mode", "omega_rad_s", "w_tilde",
-           "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx", "Njj_kg", "Nbj_kg");
-    bp_table t;
-    bp_table_init(&t, 8, mode_cols);
-    for (int j = 0; j < nm; ++j) {
-        double row[8];
-        mode_row(m, j, row);
-        bp_table_add_row(&t, row);
-        printf("%4d %14.8g %11.6f %13.6f %11.6f %17.6f %12.6g %12.6g\n", j + 1, row[1], row[2],
-               row[3], row[4], row[5], row[6], row[7]);
-    }
-    if (a->out_dir) {
-        int np = c.shape_points;
-        const char **names = calloc((size_t)nm + 1, sizeof(char *));
-        char (*buf)[32] = calloc((size_t)nm, sizeof *buf);
-        names[0] = "x_m";
-        for (int j = 0; j < nm; ++j) {
-            snprintf(buf[j], sizeof buf[j], "psi_%d", j + 1);
-            names[j + 1] = buf[j];
-        }
-        bp_table sh;
-        bp_table_init(&sh, nm + 1, names);
-        double *row = calloc((size_t)nm + 1, sizeof(double));
-        double L = m->p.length_m;
-        for (int i = 0; i <= np; ++i) {
-            /* last row: the pendulum mass at x = lb + lc (amplitude Y_j) */
-            row[0] = i < np ? L * i / (np - 1) : L + m->p.cable_length_m;
-            for (int j = 0; j < nm; ++j)
-                row[j + 1] = i < np ? bp_flexmodes_psi(m, j, row[0], 0) : m->Y_m[j];
-            bp_table_add_row(&sh, row);
-        }
-        free(row);
-        char err[1024];
-        bp_outset o = {0};
-        if (bp_mkdir_p(a->out_dir, err, sizeof err) ||
-            bp_table_write_csv(&t, bp_outset_add(&o, a->out_dir, "modes.csv"), err, sizeof err) ||
-            bp_table_write_csv(&sh, bp_outset_add(&o, a->out_dir, "shapes.csv"), err,
-                               sizeof err) ||
-            bp_outset_commit(&o, err, sizeof err)) {
-            bp_outset_abort(&o);
-            fprintf(stderr, "bpsim: %s\n", err);
-            rc = CLI_EXIT_IO;
-        }
-        bp_table_free(&sh);
-        free(names);
-        free(buf);
-    }
-    bp_table_free(&t);
-    bp_flexmodes_free(m);
-    return rc;
+    return cmd_modes_flex(a, &c);
 }
 
 const cli_command cli_cmd_modes = {

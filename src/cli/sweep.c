@@ -151,7 +151,7 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
             todo = bp_sweep_todo(&p, &o, &n_todo, &st);
             if (!todo) {
                 snprintf(err, sizeof err, "out of memory listing the points");
-                rc = CLI_EXIT_IO;
+                rc = CLI_EXIT_NOMEM;
             } else if (!a.resume && st.stored_before > 0 && a.shard_n == 0 && a.point < 0) {
                 snprintf(err, sizeof err, "%s already holds %ld stored points of this sweep: add "
                          "--resume to continue it (--retry-failed also recomputes the failed "
