@@ -134,6 +134,9 @@ run: deps
 	$(BIN) sweep cases/stiffness-sweep.ini --vary beam.kappa_o=log:0.2:10:60 \
 	  --vary beam.mu_r=50,5 --no-progress -o out/stiffness-sweep
 	sh scripts/plot-sweep.sh out/stiffness-sweep
+	$(BIN) run cases/record.ini -o out/record
+	$(BIN) run cases/crane-move.ini -o out/crane-move
+	sh scripts/plot-motion.sh out/record out/crane-move
 	sh scripts/plot-all.sh out
 
 check: deps

@@ -10,6 +10,8 @@
 #   sh scripts/bench.sh [--quick] [--reps N]
 #   sh scripts/bench.sh --sweep [--reps N]       only the sweep throughput (about 3 min)
 #   sh scripts/bench.sh --crossover [--reps N]   only dense vs KLU against density (~2 min)
+#   sh scripts/bench.sh --motion [--reps N]      only the base-motion section (~30 s;
+#                                                out/bench/motion.md, also run last in full)
 # Environment: BUILD (default build), CC (gcc), BENCH_OUT (out/bench), the BENCH_* knobs
 # of scripts/peer/bench.py (BENCH_FIG8_T_END, BENCH_SWEEP_POINTS, BENCH_SWEEP_CVODE_POINTS,
 # BENCH_SCIPY_RUN_MAX_S) and of scripts/bench_throughput.py (BENCH_SWEEP_POINTS,
@@ -19,6 +21,7 @@ ONLY=
 case "${1:-}" in
     --sweep) ONLY=sweep; shift ;;
     --crossover) ONLY=crossover; shift ;;
+    --motion) ONLY=motion; shift ;;
 esac
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
@@ -54,6 +57,18 @@ for src in tests/bench/*.c; do
     fi
 done
 
+# the base-motion section (docs/base-motion.md §6): a 40 s record on the exact path and
+# on CVODE against the sine -> $OUT/motion.md (written whole, then renamed)
+motion_section() {
+    mkdir -p "$OUT"
+    "$BUILD/bench/motion_bench" cases "$@" > "$OUT/motion.md.tmp" && mv "$OUT/motion.md.tmp" "$OUT/motion.md"
+    cat "$OUT/motion.md"
+}
+if [ "$ONLY" = motion ]; then
+    motion_section "$@"
+    exit 0
+fi
+
 if [ -n "$ONLY" ]; then
     exec "$PY" scripts/bench_throughput.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" \
         --out "$OUT" --section "$ONLY" "$@"
@@ -78,5 +93,6 @@ done
 "$PY" scripts/bench_throughput.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" \
     --out "$OUT" --section all $REPS
 "$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
-{ echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; } >> "$OUT/bench.md"
-echo "bench: appended the throughput sections to $OUT/bench.md"
+motion_section $REPS
+{ echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; echo; cat "$OUT/motion.md"; } >> "$OUT/bench.md"
+echo "bench: appended the throughput and base-motion sections to $OUT/bench.md"

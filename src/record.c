@@ -221,6 +221,8 @@ static int at2_counts(const char *s, int line, long *npts, double *dt, bp_record
                     BP_RECORD_MAX_SAMPLES);
     if (!(d > 0.0))
         return fail(e, line, "DT = %g s must be > 0", d);
+    if (!isfinite(d * n))
+        return fail(e, line, "NPTS x DT = %g x %g s is not a finite duration", n, d);
     *npts = (long)n;
     *dt = d;
     return 0;

@@ -15,6 +15,7 @@
 #include "fuzz/fuzz_run.c"
 #include "fuzz/fuzz_set.c"
 #include "fuzz/fuzz_vary.c"
+#include "fuzz/fuzz_record.c"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -29,6 +30,7 @@ static const struct {
     {"set", bp_fuzz_set_one},
     {"run", bp_fuzz_run_one},
     {"vary", bp_fuzz_vary_one},
+    {"record", bp_fuzz_record_one},
 };
 
 static int n_ok, n_fail, n_xfail, n_xpass;

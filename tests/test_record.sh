@@ -4,8 +4,9 @@
 # increasing or duplicated, non-numbers, NaN/inf, empty, NPTS disagreeing with the data,
 # too long, not a regular file) and writes nothing; the AT2 and CSV forms of the shipped
 # record give the same run; a record suite and a scale sweep (`--vary base.record_file`,
-# `--vary base.record_scale`) give the same rows on 1 and 2 workers and over shards, with
-# the file name in the row, and a half-scaled record halves every response (linearity).
+# `--vary base.record_scale`) give the same rows on 1 and 2 workers, over shards and on
+# the MPI farm, with the file name in the row, and a half-scaled record halves every
+# response (linearity).
 set -u
 BPSIM=${BPSIM:-build/bpsim}
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -135,17 +136,36 @@ if [ -f "$tmp/s1/sweep.csv" ] && [ "$(strip "$tmp/s1")" = "$(strip "$tmp/s2")" ]
 else
   bad "sweep rows differ or missing: $(cat "$tmp/sw.err")"
 fi
+# the MPI farm (when OpenMPI is here: the MPI=1 build of tests/test_sweep.sh) gives the
+# same rows
+if command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1; then
+  env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s -C "$here" MPI=1 BUILD=build-mpi XCFLAGS= \
+    build-mpi/bpsim >"$tmp/mpimake" 2>&1 || cat "$tmp/mpimake"
+  if [ -x "$here/build-mpi/bpsim" ] && ldd "$here/build-mpi/bpsim" | grep -q libmpi; then
+    mpirun -np 2 --oversubscribe --allow-run-as-root "$here/build-mpi/bpsim" sweep \
+      "$tmp/record.ini" --set solver.method=exact --set solver.t_end_s=20 \
+      --vary base.record_file=full.at2,half.at2 --vary base.record_scale=9.80665,4.903325 \
+      --no-progress -o "$tmp/smpi" >/dev/null 2>"$tmp/mpi.err"
+    [ -f "$tmp/smpi/sweep.csv" ] && [ "$(strip "$tmp/s1")" = "$(strip "$tmp/smpi")" ] &&
+      ok "record suite x scale sweep on mpirun -np 2: the same rows" ||
+      bad "MPI record sweep: $(head -c 300 "$tmp/mpi.err")"
+  else
+    bad "make MPI=1 did not build an MPI-linked bpsim"
+  fi
+else
+  echo "  (OpenMPI not installed: the MPI record sweep is not run; tests/test_sweep.sh installs it)"
+fi
 # the file name is in the row; half.at2 at full scale = full.at2 at half scale, and half
 # of full.at2 at full scale (the model is linear)
-python_free=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wL_peak_m") c = i; next }
+peaks=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wL_peak_m") c = i; next }
   { gsub(/"/, "", $2); p[$2 "@" $3] = $c; n++ }
   END { a = p["full.at2@9.80665"]; b = p["half.at2@9.80665"]; h = p["full.at2@4.903325"]
         printf "%s %s %s %d", a, b, h, n }' "$tmp/s1/sweep.csv")
-set -- $python_free
+set -- $peaks
 awk -v a="$1" -v b="$2" -v h="$3" -v n="$4" 'BEGIN { e1 = (b - a / 2) / a; e2 = (h - b) / a;
   if (e1 < 0) e1 = -e1; if (e2 < 0) e2 = -e2; exit !(n == 4 && a > 0 && e1 < 1e-6 && e2 < 1e-6) }' &&
   ok "rows name the file; half.at2 = full.at2 x 1/2 = full.at2 at half scale (wL peaks $1, $2, $3)" ||
-  bad "record suite rows: $python_free"
+  bad "record suite rows: $peaks"
 
 echo "record: $n checks, $fail failed"
 [ "$fail" -eq 0 ]

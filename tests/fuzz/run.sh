@@ -17,6 +17,9 @@
 #   vary       "KEY=SPEC" -> bp_sweep_parse_spec (the `--vary` grammar of bpsim sweep):
 #              parsed with n >= 1 non-empty values (a range gives exactly n) or refused
 #              with a message
+#   record     byte 0 (format, quantity) + text -> bp_record_parse (CSV or AT2) and the
+#              motion built from an accepted record: refused with a line and a message,
+#              or samples finite and strictly increasing, the motion finite
 #
 # Each target is compiled with clang -fsanitize=fuzzer,address,undefined against the
 # project sources (src/*.c except main.c, compiled here with the Makefile's -I flags and
@@ -100,6 +103,10 @@ ASAN_OPTIONS=detect_leaks=0 "$B/keys" | sed -n 's/^| `\([a-z_]*\)\.\([A-Za-z0-9_
            'exact' 'adams' 'klu' 'dense' 'rest' '1e-300' '0x1p-3'; do echo "\"$w\""; done
 } > "$B/set.dict"
 cp "$B/set.dict" "$B/run.dict"
+for w in 'NPTS=' 'DT=' ' SEC' 'NPTS, DT' 'time_s,value' ',' '\x0a' '\x0d\x0a' '# ' 'nan' 'inf' \
+         '1e308' '1e-308' '4.9e-324' 'E+00' 'E-03' '0x1p-3' '-0' '0.005'; do
+  echo "\"$w\""
+done > "$B/record.dict"
 
 for t in $targets; do
   [ -f "tests/fuzz/fuzz_$t.c" ] || { echo "fuzz: no target tests/fuzz/fuzz_$t.c" >&2; exit 2; }
@@ -128,7 +135,7 @@ for t in $targets; do
       [ -f "$f" ] && cp "$f" "$seeds/"
     done
   done
-  case $t in case_file) maxlen=8192;; set) maxlen=2048;; *) maxlen=256;; esac
+  case $t in case_file) maxlen=8192;; set) maxlen=2048;; record) maxlen=4096;; *) maxlen=256;; esac
   dict=""
   [ -f "$B/$t.dict" ] && dict="-dict=$B/$t.dict"
   before=$(ls "$art" | wc -l)
