@@ -30,7 +30,7 @@ CPPFLAGS += -Iinclude -Isrc -I/usr/include/suitesparse -D_DEFAULT_SOURCE
 DEPFLAGS  = -MMD -MP
 # -fPIC everywhere: the same objects make libbpsim.a, libbpsim.so and the executable
 CFLAGS   += -std=c11 $(OPT) -fPIC $(WARN) $(XCFLAGS)
-LDLIBS   += -lsundials_cvode -lsundials_nvecserial \
+LDLIBS   += -lsundials_cvode -lsundials_arkode -lsundials_nvecserial \
             -lsundials_sunmatrixdense -lsundials_sunlinsoldense \
             -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
             -lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint \

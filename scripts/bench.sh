@@ -33,7 +33,7 @@ PY=/usr/bin/python3     # Debian's interpreter: python3-scipy is installed for i
 CPPFLAGS="-Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
 CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wstrict-prototypes \
 -Wmissing-prototypes -Wformat=2 -Wundef -Wvla"
-LDLIBS="-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+LDLIBS="-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunmatrixdense \
 -lsundials_sunlinsoldense -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
 -lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint -llapacke -lopenblas \
 -linih -lcjson -lm"

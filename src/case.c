@@ -44,7 +44,7 @@ typedef struct {
 
 static const char *const model_names[] = {"linear", "cable", "axial", "delayed", "coupled",
                                           NULL};
-static const char *const method_names[] = {"bdf", "adams", "exact", NULL};
+static const char *const method_names[] = {"bdf", "adams", "exact", "erk", "auto", NULL};
 static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
 static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
@@ -175,8 +175,13 @@ static const key_def keys[] = {
     {"model", "initial_rate_rad_s", K_DOUBLE, F(initial_rate_rad_s), 0, RANGE(-1e3, 1e3), NULL,
      "rad/s", "theta' at t = 0, about the pivot (linear and delayed: the mass moving at lc "
      "cos(theta) theta' relative to the beam). Cable, axial models: 0 only"},
-    {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 2), method_names, "-",
-     "bdf | adams | exact (closed form, linear model only)"},
+    {"solver", "method", K_ENUM, F(method), 0, RANGE(0, 4), method_names, "-",
+     "bdf | adams | exact (closed form, linear model only) | erk (explicit Runge-Kutta, "
+     "ARKODE ERKStep: the non-stiff runs) | auto (erk or bdf per run from the estimated "
+     "step counts, docs/solvers.md)"},
+    {"solver", "erk_order", K_INT, F(erk_order), 0, RANGE(4, 8), NULL, "-",
+     "order of the erk method's Runge-Kutta pair: 8 (Fehlberg 13-7-8), 6 (Verner 8-5-6) "
+     "or 4 (Zonneveld 5-3-4)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
      "auto | dense | klu (BDF's Newton systems; auto picks by size)"},
     {"solver", "rtol", K_DOUBLE, F(rtol), 0, RANGE(1e-14, 1.0), NULL, "-",
@@ -258,6 +263,7 @@ void bp_case_defaults(bp_case *c)
     c->swing_amplitude_rad = 1.0;
     c->method = BP_METHOD_BDF;
     c->linear_solver = BP_LS_AUTO;
+    c->erk_order = 8;
     c->rtol = 1e-8;
     c->atol = 1e-12;
     c->t_end_s = 20.0;
@@ -949,6 +955,12 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             return 2;
         }
     }
+    if (c->erk_order != 4 && c->erk_order != 6 && c->erk_order != 8) {
+        snprintf(v, sizeof v, "%d", c->erk_order);
+        set_err(err, file, line_of(p, "solver", "erk_order"), "solver.erk_order", v,
+                "allowed: 4, 6 or 8%s", "");
+        return 2;
+    }
     if (c->method == BP_METHOD_EXACT && c->type != BP_MODEL_LINEAR) {
         set_err(err, file, line_of(p, "solver", "method"), "solver.method", "exact",
                 "the closed form exists for model.type = linear only%s", "");
@@ -1149,9 +1161,13 @@ void bp_case_print_keys(FILE *out, int markdown)
 
 /* The keys of the base motion that is not in use are not echoed (the summary of a sine
  * case is unchanged by the record and move keys, and a record case does not echo the
- * sine's parameters). */
+ * sine's parameters); nor is solver.erk_order unless the method is erk or auto. */
 static int key_applies(const bp_case *c, const key_def *k)
 {
+    /* the order of the erk pair means nothing to the other methods: echoed with erk and
+     * auto only (the summaries of the other methods stay as they were) */
+    if (!strcmp(k->section, "solver") && !strcmp(k->key, "erk_order"))
+        return c->method == BP_METHOD_ERK || c->method == BP_METHOD_AUTO;
     if (strcmp(k->section, "base"))
         return 1;
     const char *n = k->key;

@@ -116,6 +116,19 @@ int bp_dde_breakpoints(double t0, double t_end, int n_delays, const double *dela
     return 0;
 }
 
+/* The next stop: the next breaking point (or t_end), or the next output time before it
+ * when the solver lands on its outputs. */
+static double next_stop(int nb, const double *bt, int ib, double t_end, int land_out,
+                        int n_out, const double *t_out, int io)
+{
+    double stop = ib < nb ? bt[ib] : t_end;
+    /* an output within round-off of the stop is served by the stop itself (no sliver step) */
+    double tol = BP_HISTORY_TIME_TOL * fmax(1.0, fabs(t_end));
+    if (land_out && io < n_out && t_out[io] < stop - tol)
+        stop = t_out[io];
+    return stop;
+}
+
 static int fail(char *err, size_t errlen, const char *msg, double t)
 {
     if (err)
@@ -270,12 +283,21 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
 
     int ib = 0;
     long steps_since_out = 0;
-    double t = t0, stop = nb > 0 ? bt[0] : t_end;
+    /* a solver whose dense output is of lower order than its steps (ERK) also stops on
+     * every output time: the outputs are then step values, not interpolated */
+    int land_out = bp_solver_lands_on_outputs(s);
+    double land_tol = BP_HISTORY_TIME_TOL * fmax(1.0, fabs(t_end));   /* as in next_stop */
+    if (land_out)
+        halvings = 0;     /* no dense output of the step's order to check the history by */
+    double t = t0, stop = next_stop(nb, bt, 0, t_end, land_out, n_out, t_out, io);
     bp_solver_set_stop(s, stop);
     while (t < t_end) {
         double tn;
         /* tout = stop: after a (re-)init CVODE's first-step estimate probes at most a
          * tenth of the way there, i.e. inside the delay */
+        /* ERK's stages land on the stop itself (CVODE's outputs are unchanged: +inf) */
+        if (land_out)
+            bp_history_set_left_after(d->hist, isfinite(dmin) ? t - dmin : INFINITY);
         if ((rc = bp_solver_advance(s, stop, 1, &tn, y, err, errlen)))
             goto done;
         if (!(tn > t)) {
@@ -295,8 +317,8 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
             goto done;
         }
         stats.max_step_s = fmax(stats.max_step_s, tn - t);
-        int landed = (tn == stop);
-        int src = (landed && ib < nb) ? bsrc[ib] : -1;
+        int landed = (tn == stop) && ib < nb && tn == bt[ib];   /* on a breaking point */
+        int src = landed ? bsrc[ib] : -1;
         /* z' at the accepted point: CVODE's slope for a source (the left limit there) */
         if (src >= 0 || d->slope_from_dky) {
             if (bp_solver_dky(s, tn, 1, ydot)) {
@@ -324,9 +346,10 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
                 goto done;
             }
         }
-        for (; io < n_out && t_out[io] <= tn; ++io) {
+        /* landing on the outputs, one within round-off after a stop is served there */
+        for (; io < n_out && t_out[io] <= tn + (land_out ? land_tol : 0.0); ++io) {
             double *row = y_out ? y_out + (size_t)io * (size_t)n : scratch;
-            if (t_out[io] == tn)
+            if (t_out[io] >= tn)
                 memcpy(row, y, (size_t)n * sizeof(double));
             else if (bp_solver_dky(s, t_out[io], 0, row)) {
                 rc = fail(err, errlen, "bp_dde: CVodeGetDky(t_out, 0) failed", t_out[io]);
@@ -339,9 +362,7 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
             steps_since_out = 0;
         }
         t = tn;
-        if (!landed)
-            continue;
-        if (ib < nb) {
+        if (landed) {
             stats.breaks_hit++;
             bp_history_mark_break(d->hist);
             if (src >= 0) {
@@ -366,10 +387,21 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
                     goto done;
                 }
                 stats.reinits++;
+                /* ERK: the slope pushed at the break was the left limit (its stages read
+                 * the left side of a jump of z there); push the right one too, as at a
+                 * source, so the interval after the break has its own slope */
+                if (land_out) {
+                    bp_history_set_left_after(d->hist, INFINITY);
+                    stats.slope_rhs_evals++;
+                    if (ode->rhs(t, y, ydot, ode->user) || push_state(d, t, y, ydot, z, zd)) {
+                        rc = fail(err, errlen, "bp_dde: RHS or push failed at a break", t);
+                        goto done;
+                    }
+                }
             }
             ++ib;
         }
-        stop = ib < nb ? bt[ib] : t_end;
+        stop = next_stop(nb, bt, ib, t_end, land_out, n_out, t_out, io);
         if (t < t_end)
             bp_solver_set_stop(s, stop);   /* SUNDIALS 6.4 forgets it after each stop */
     }

@@ -49,6 +49,7 @@ int bp_history_create(int m, double max_delay_s, bp_history_init_fn init, void *
     h->init = init;
     h->init_user = init_user;
     h->order = 5;
+    h->left_after_s = INFINITY;
     h->stride = 2 + 2 * m;
     h->work = malloc(2 * (size_t)m * sizeof(double));
     if (!h->work || bp_history_reserve(h, 64)) {
@@ -290,6 +291,8 @@ int bp_history_eval(bp_history *h, double t_query, double *z_out, double *zdot_o
     long n = h->count, k = find(h, t_query);
     const double *e = entry(h, k);
     if (t_query == e[0]) {
+        if (t_query > h->left_after_s && k > 0 && t_of(h, k - 1) == t_query)
+            e = entry(h, k - 1);                   /* the left limit of the jump */
         memcpy(z, e + 2, (size_t)h->m * sizeof(double));
         memcpy(zd, e + 2 + h->m, (size_t)h->m * sizeof(double));
         return 0;
@@ -327,4 +330,9 @@ double bp_history_t_min(const bp_history *h)
     if (!h->trimmed)
         return -INFINITY;
     return h->count ? t_of(h, 0) : NAN;
+}
+
+void bp_history_set_left_after(bp_history *h, double t_s)
+{
+    h->left_after_s = t_s;
 }

@@ -8,6 +8,8 @@
  * clears it when reached).  Nothing is written until the whole run has succeeded. */
 #include "bpsim/run.h"
 
+#include "bpsim/methodpick.h"
+
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
@@ -160,8 +162,9 @@ static int dde_source(int k, double t, double *y, void *user)
     return m->at_break ? m->at_break(m, k, t, y) : 0;
 }
 
-static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, double *y,
-                   double *row, bp_run_result *r, char *err, size_t errlen)
+static int run_dde(const bp_case *c, bp_model *m, const bp_solver_opts *opts, const event *ev,
+                   long n_ev, double *y, double *row, bp_run_result *r, char *err,
+                   size_t errlen)
 {
     double *t_out = malloc((size_t)n_ev * sizeof(double));
     if (!t_out)
@@ -177,12 +180,15 @@ static int run_dde(const bp_case *c, bp_model *m, const event *ev, long n_ev, do
                 .output = dde_output, .output_user = &x,
                 /* BDF (order <= 5) is served by the quintic history without the per-step
                  * check against CVODE's dense output (make bench: 2.5x faster on the
-                 * Fig. 8 case, errors unchanged); Adams (order up to 12) keeps it. */
-                .hist_max_halvings = c->method == BP_METHOD_BDF ? -1 : 0};
-    bp_solver_opts opts = bp_solver_opts_from_case(c);
+                 * Fig. 8 case, errors unchanged); Adams (order up to 12) keeps it.  ERK
+                 * has no dense output of its own order to check against (docs/solvers.md) */
+                .hist_max_halvings = opts->method == BP_METHOD_ADAMS ? 0 : -1,
+                /* ERK: the step's end slope is the interpolant's (f at the new point,
+                 * which ERKStep evaluates anyway), not one more RHS call */
+                .slope_from_dky = opts->method == BP_METHOD_ERK};
     bp_dde_stats st;
     memset(&st, 0, sizeof st);
-    int rc = bp_dde_integrate(&d, &opts, 0.0, y, c->t_end_s, (int)n_ev, t_out, NULL, &st,
+    int rc = bp_dde_integrate(&d, opts, 0.0, y, c->t_end_s, (int)n_ev, t_out, NULL, &st,
                               err, errlen);
     free(t_out);
     r->stats = st.solver;
@@ -235,6 +241,7 @@ int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_res
             goto done;
         }
         r->exact = 1;
+        r->method = BP_METHOD_EXACT;
         int nb = 0;
         for (long i = 0; i < n_ev; ++i) {
             /* at a breakpoint the closed form already gives the post-break state */
@@ -262,11 +269,24 @@ int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_res
         goto done;
     }
 
+    bp_solver_opts opts = bp_solver_opts_from_case(c);
+    if (c->method == BP_METHOD_AUTO || c->method == BP_METHOD_ERK) {
+        bp_method_estimate me;
+        if (bp_method_estimate_run(c, m, &me) == 0) {
+            opts.omega_max_rad_s = me.omega_max_rad_s;
+            if (c->method == BP_METHOD_AUTO)
+                opts.method = me.choice;
+            else if (me.choice == BP_METHOD_BDF)
+                bp_method_warn_stiff(&me);
+        } else if (c->method == BP_METHOD_AUTO) {
+            opts.method = BP_METHOD_BDF;   /* no estimate: the method that never fails it */
+        }
+    }
+    r->method = opts.method;
     if (m->delay) {
-        rc = run_dde(c, m, ev, n_ev, y, row, r, err, errlen);
+        rc = run_dde(c, m, &opts, ev, n_ev, y, row, r, err, errlen);
         goto done;
     }
-    bp_solver_opts opts = bp_solver_opts_from_case(c);
     bp_solver *s = NULL;
     if ((rc = bp_solver_acquire(slot, &m->ode, &opts, 0.0, y, &s, err, errlen))) {
         rc = 3;
@@ -507,6 +527,8 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
     }
     cJSON *s = cJSON_AddObjectToObject(root, "solver");
     cJSON_AddStringToObject(s, "method", r->exact ? "exact" : bp_method_name(c->method));
+    if (!r->exact && c->method == BP_METHOD_AUTO)
+        cJSON_AddStringToObject(s, "method_used", bp_method_name(r->method));
     cJSON_AddStringToObject(s, "linear_solver",
                             r->stats.linear_solver ? r->stats.linear_solver : "none");
     cJSON_AddNumberToObject(s, "rtol", c->rtol);

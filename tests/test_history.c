@@ -6,13 +6,14 @@
  *     truncation), breaking-point marks, the conditioning guard, ring wrap + growth, cursor
  *     lookup, error statuses.
  * (b) y' = -y(t-1), y = 1 for t <= 0, against its exact piecewise polynomial on [0, 10]
- *     (pieces by recursive integration, cross-checked with the closed-form sum), BDF and
- *     Adams at rtol 1e-6, 1e-8, 1e-10: max error <= 20 rtol, shrinking with rtol, and the
+ *     (pieces by recursive integration, cross-checked with the closed-form sum), BDF,
+ *     Adams and ERK (order 8: at round-off, it lands on the outputs) at rtol 1e-6, 1e-8,
+ *     1e-10: max error <= 20 rtol, shrinking with rtol, and the
  *     delayed values the RHS received (the interpolant, not only the answer) as accurate;
  *     cubic/quintic with and without the interpolation check; slope from CVodeGetDky; the
  *     failure without re-inits at the breaking points.
  * (c) u' = -exp(-tau) u(t - tau), history exp(-t), exact exp(-t): tolerance study over
- *     rtol 1e-4 .. 1e-10, error monotonically decreasing and <= 50 rtol.
+ *     rtol 1e-4 .. 1e-10, error monotonically decreasing and <= 50 rtol (ERK: <= 1e-10).
  * (d) a two-delay system (1/3, 1/5) against a fine fixed-step RK4 method-of-steps reference
  *     whose grid contains every breaking point (h = 1/3000 divides both delays); the
  *     breaking-point list; the same through a store function.
@@ -21,7 +22,7 @@
  * (f) memory bounded by the delay: 1e6 pushes, and y' = -(pi/2) y(t-1) run to t = 1000.
  * (g) a delay (0.002 s) 25x shorter than CVODE's natural step: uncapped, the RHS reads
  *     extrapolations and misses the tolerance; with the step cap it meets it; a delay 20x
- *     longer than the step: the cap is inactive.
+ *     longer than the step: the cap is inactive; ERK through the same cap.
  * (h) a source (RHS switch and state jump at t_s) through at_source, re-init and the right
  *     limit pushed at t_s, against the exact piecewise polynomial. */
 #include <math.h>
@@ -357,10 +358,13 @@ static int read_delayed(dde_ctx *c, double tq, double *z)
         return -1;
     }
     if (c->exact) {
-        double ze[2];
+        double ze[2], zl[2];
         c->exact(tq, ze);
+        /* at a jump of the exact solution either limit is right: the one of the side the
+         * step comes from (the left for ERK's stages landing on the stop, dde.h) */
+        c->exact(nextafter(tq, -INFINITY), zl);
         for (int i = 0; i < c->m; ++i) {
-            double e = fabs(z[i] - ze[i]);
+            double e = fmin(fabs(z[i] - ze[i]), fabs(z[i] - zl[i]));
             c->zerr = fmax(c->zerr, e);
             if (tq < 0.0)
                 c->zerr_pre = fmax(c->zerr_pre, e);
@@ -611,7 +615,8 @@ static dde_run run_problem(dde_ctx *c, bp_history_init_fn init, const run_opts *
         bp_history_set_order(c->h, ro->order);
     bp_ode ode = {.n = n, .rhs = dde_rhs, .jac = method == BP_METHOD_BDF ? dde_jac : NULL,
                   .pattern = &pat, .user = c};
-    bp_solver_opts o = {.method = method, .linear_solver = BP_LS_DENSE, .rtol = ro->rtol,
+    bp_solver_opts o = {.method = method, .erk_order = 8, .linear_solver = BP_LS_DENSE,
+                        .rtol = ro->rtol,
                         .atol = ro->atol, .max_steps = 1000000, .max_step_s = 0.0};
     bp_dde d = {.ode = &ode, .hist = c->h, .n_delays = nd, .delays_s = c->tau,
                 .store = c->sum_diff ? store_sum_diff : NULL,
@@ -630,7 +635,7 @@ static dde_run run_problem(dde_ctx *c, bp_history_init_fn init, const run_opts *
 
 static const char *mname(bp_method m)
 {
-    return m == BP_METHOD_BDF ? "bdf" : "adams";
+    return m == BP_METHOD_BDF ? "bdf" : m == BP_METHOD_ERK ? "erk" : "adams";
 }
 
 /* ---------------------------------------------------------------------------------------
@@ -666,8 +671,8 @@ static void test_unit_delay(void)
     for (int i = 0; i < NOUT; ++i)
         t_out[i] = 0.01 * i;
     const double C = 20.0;
-    bp_method methods[2] = {BP_METHOD_BDF, BP_METHOD_ADAMS};
-    for (int mi = 0; mi < 2; ++mi) {
+    bp_method methods[3] = {BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_ERK};
+    for (int mi = 0; mi < 3; ++mi) {
         double prev = INFINITY;
         for (int ri = 0; ri < 3; ++ri) {
             run_opts ro = {.method = methods[mi], .rtol = ri == 0 ? 1e-6 : ri == 1 ? 1e-8 : 1e-10,
@@ -708,6 +713,12 @@ static void test_unit_delay(void)
                 snprintf(what, sizeof what, "%s: landed (and re-inited) on breaking points 1..5",
                          mname(methods[mi]));
                 CHECK(what, r.st.breaks_hit == 5 && r.st.reinits == 5);
+            } else if (methods[mi] == BP_METHOD_ERK) {
+                /* order 8 with the steps it lands on the 0.01 s outputs: exact up to round-off
+                 * on the polynomial pieces, so there is no tolerance trend to see */
+                snprintf(what, sizeof what, "%s rtol %.0e: max |y - exact| <= 1e-12 (round-off)",
+                         mname(methods[mi]), rtol);
+                CHECK_ABS(what, e, 0.0, 1e-12);
             } else {
                 snprintf(what, sizeof what, "%s rtol %.0e: error shrinks >= 10x per 100x rtol",
                          mname(methods[mi]), rtol);
@@ -792,9 +803,9 @@ static void test_tolerance_study(void)
     for (int i = 0; i < NOUT; ++i)
         t_out[i] = 0.05 * i;
     const double C = 50.0;
-    bp_method methods[2] = {BP_METHOD_BDF, BP_METHOD_ADAMS};
-    for (int mi = 0; mi < 2; ++mi) {
-        double prev = INFINITY, worst = 0.0;
+    bp_method methods[3] = {BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_ERK};
+    for (int mi = 0; mi < 3; ++mi) {
+        double prev = INFINITY, worst = 0.0, worst_abs = 0.0;
         int mono = 1;
         for (int ri = 0; ri <= 6; ++ri) {
             run_opts ro = {.method = methods[mi], .rtol = pow(10.0, -4 - ri), .t_end = 10.0};
@@ -814,14 +825,23 @@ static void test_tolerance_study(void)
                    rtol, e, e / rtol, c.zerr, erel, r.st.steps, r.st.max_step_s,
                    1e3 * r.wall_s);
             mono &= e < prev;
+            worst_abs = fmax(worst_abs, e);
             worst = fmax(worst, fmax(e, c.zerr) / rtol);
             prev = e;
             bp_history_free(c.h);
         }
         char what[120];
-        snprintf(what, sizeof what, "%s: error decreases monotonically, rtol 1e-4 .. 1e-10",
-                 mname(methods[mi]));
-        CHECK(what, mono);
+        if (methods[mi] == BP_METHOD_ERK) {
+            /* steps of 0.05 s at most (it lands on the outputs): the order-8 error is below
+             * 1e-10 at every rtol, no trend to see */
+            snprintf(what, sizeof what, "%s: max err <= 1e-10 at every rtol 1e-4 .. 1e-10",
+                     mname(methods[mi]));
+            CHECK_ABS(what, worst_abs, 0.0, 1e-10);
+        } else {
+            snprintf(what, sizeof what, "%s: error decreases monotonically, rtol 1e-4 .. 1e-10",
+                     mname(methods[mi]));
+            CHECK(what, mono);
+        }
         snprintf(what, sizeof what, "%s: max err and delayed values <= %g rtol at every rtol",
                  mname(methods[mi]), C);
         CHECK_ABS(what, worst, 0.0, C);
@@ -945,8 +965,8 @@ static void test_two_delays(void)
     free(bs);
 
     const double C = 20.0;
-    bp_method methods[2] = {BP_METHOD_BDF, BP_METHOD_ADAMS};
-    for (int mi = 0; mi < 2; ++mi) {
+    bp_method methods[3] = {BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_ERK};
+    for (int mi = 0; mi < 3; ++mi) {
         double prev = INFINITY;
         for (int ri = 0; ri < 2; ++ri) {
             run_opts ro = {.method = methods[mi], .rtol = ri == 0 ? 1e-7 : 1e-9, .t_end = 10.0};
@@ -968,7 +988,7 @@ static void test_two_delays(void)
                 snprintf(what, sizeof what, "%s: 19 breaking points i/3 + j/5, i + j <= 5",
                          mname(methods[mi]));
                 CHECK(what, r.st.breaks_hit == 19);
-            } else {
+            } else if (methods[mi] != BP_METHOD_ERK) {   /* ERK: no trend, see below */
                 snprintf(what, sizeof what, "%s: error shrinks >= 10x for 100x rtol",
                          mname(methods[mi]));
                 CHECK_ABS(what, fmin(prev / e, 100.0), 100.0, 90.0);
@@ -1141,6 +1161,26 @@ static void test_short_delay(void)
     CHECK("tau >> step: the cap is inactive (same steps), no extrapolation either way",
           steps[1][0] == steps[1][1] && extrap[1][0] == 0 && extrap[1][1] == 0);
     CHECK_ABS("tau >> step: max err / rtol <= 5", err[1][1], 0.0, C);
+    /* ERK through the same cap: its steps too stop short of the delay */
+    run_opts ro = {.method = BP_METHOD_ERK, .rtol = 1e-8, .atol = 1e-11, .t_end = 10.0};
+    dde_ctx c = {.m = 2, .problem = 'g', .tau = {taus[0], 0.0}, .exact = exact_g, .lenient = 1};
+    double y0[2] = {1.0, 0.0};
+    dde_run r = run_problem(&c, init_g, &ro, NOUT, t_out, y_out, y0);
+    double e = r.rc ? INFINITY : 0.0;
+    for (int i = 0; !r.rc && i < NOUT; ++i) {
+        double ze[2];
+        exact_g(t_out[i], ze);
+        e = fmax(e, fmax(fabs(y_out[2 * i] - ze[0]), fabs(y_out[2 * i + 1] - ze[1])));
+    }
+    printf("     tau %.3f s, erk, step capped at tau: max err %.2e (%.1f rtol), %ld reads past "
+           "t_last, delayed values %.1f rtol, %ld steps, max step %.4f s\n", taus[0], e,
+           e / ro.rtol, c.n_extrap, c.zerr / ro.rtol, r.st.steps, r.st.max_step_s);
+    CHECK("erk, tau << step, capped: no read past the last accepted step and max step <= tau",
+          c.n_extrap == 0 && r.st.max_step_s <= taus[0] * (1 + 1e-9));
+    CHECK_ABS("erk, tau << step, capped: max err / rtol <= 5", e / ro.rtol, 0.0, C);
+    CHECK_ABS("erk, tau << step, capped: delayed values read by the RHS / rtol <= 5",
+              c.zerr / ro.rtol, 0.0, C);
+    bp_history_free(c.h);
 }
 
 /* (h) a source: y' = -y(t-1) + g, g = 1 until t_s = 1.5 and 0 after, and y jumps by +0.25
@@ -1220,8 +1260,8 @@ static void test_source(void)
     for (int i = 0; i < NOUT; ++i)
         t_out[i] = 0.01 * i + 0.005;
     const double C = 20.0;
-    bp_method methods[2] = {BP_METHOD_BDF, BP_METHOD_ADAMS};
-    for (int mi = 0; mi < 2; ++mi) {
+    bp_method methods[3] = {BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_ERK};
+    for (int mi = 0; mi < 3; ++mi) {
         double rtol = 1e-8, ts = H_TS;
         h_ctx hc = {.c = {.m = 1, .problem = 'h', .tau = {1.0, 0.0}, .exact = exact_h}};
         bp_jacpattern pat;
@@ -1233,8 +1273,8 @@ static void test_source(void)
         }
         bp_ode ode = {.n = 1, .rhs = h_rhs, .jac = methods[mi] == BP_METHOD_BDF ? dde_jac : NULL,
                       .pattern = &pat, .user = &hc.c};
-        bp_solver_opts o = {.method = methods[mi], .linear_solver = BP_LS_DENSE, .rtol = rtol,
-                            .atol = rtol * 1e-3, .max_steps = 1000000};
+        bp_solver_opts o = {.method = methods[mi], .erk_order = 8, .linear_solver = BP_LS_DENSE,
+                            .rtol = rtol, .atol = rtol * 1e-3, .max_steps = 1000000};
         bp_dde d = {.ode = &ode, .hist = hc.c.h, .n_delays = 1, .delays_s = hc.c.tau,
                     .n_sources = 1, .sources_s = &ts, .at_source = h_source,
                     .source_user = &hc};

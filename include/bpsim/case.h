@@ -16,7 +16,8 @@
 
 typedef enum { BP_MODEL_LINEAR, BP_MODEL_CABLE, BP_MODEL_AXIAL, BP_MODEL_DELAYED,
                BP_MODEL_COUPLED } bp_model_type;
-typedef enum { BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_EXACT } bp_method;
+typedef enum { BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_EXACT, BP_METHOD_ERK,
+               BP_METHOD_AUTO } bp_method;
 typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
 typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
 typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
@@ -65,6 +66,7 @@ typedef struct bp_case_s {
     /* [solver] */
     bp_method method;
     bp_linsolver linear_solver;
+    int erk_order;                   /* ERK: 4, 6 or 8                                    */
     double rtol, atol, t_end_s, max_step_s;
     long max_steps;
     /* [output] */

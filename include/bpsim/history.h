@@ -55,6 +55,8 @@ typedef struct {
     int stride;
     int trimmed;               /* 1 once an entry was dropped: no more initial function */
     long cursor;               /* entry index of the last interval found               */
+    double left_after_s;       /* a query exactly at a jump later than this time gets the
+                                  left limit (bp_history_set_left_after; default +inf)   */
     double *work;              /* 2m scratch for NULL outputs                          */
     /* statistics */
     long n_push, n_trimmed, n_truncated, n_grow, peak_count, n_eval;
@@ -94,6 +96,13 @@ int bp_history_push(bp_history *h, double t, const double *z, const double *zdot
  * interpolation check of bp_dde_integrate.  Returns 0, or BP_HISTORY_EARG when empty. */
 int bp_history_pop(bp_history *h);
 
+/* Queries exactly at a jump (two entries at one time) later than t_s return the left
+ * limit from now on; +inf (the default) restores the right limit everywhere.  The DDE
+ * driver sets t_n - (smallest delay) before each ERK step from t_n: the stages landing on
+ * a breaking point s + Dt read z(s) from the side they come from (the left), the first
+ * stage of the next step, at s + Dt, the right limit (docs/solvers.md). */
+void bp_history_set_left_after(bp_history *h, double t_s);
+
 /* Mark the newest entry as a breaking point (a jump in some derivative of z there): the
  * interpolation stencils of the intervals on either side stop at it.  bp_dde_integrate
  * marks every breaking point it lands on.  Returns 0, or BP_HISTORY_EARG when empty. */
@@ -102,7 +111,8 @@ int bp_history_mark_break(bp_history *h);
 /* z(t_query) and z'(t_query) (m values each; either output may be NULL).
  * t_query before the first stored time: from the initial function, unless trimming has
  * dropped that part (BP_HISTORY_ETOO_OLD).  Between stored times: Hermite (order above).
- * At a stored time: the stored values (the right limit at a jump).  Up to
+ * At a stored time: the stored values (the right limit at a jump, the left one when the
+ * jump is later than bp_history_set_left_after's time).  Up to
  * BP_HISTORY_TIME_TOL beyond the last time: the last interval's polynomial continued.
  * Further: BP_HISTORY_ETOO_NEW, and the outputs still receive that continuation (an
  * extrapolation, for diagnostics only; a model RHS should return a recoverable error, 1,

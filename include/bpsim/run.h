@@ -17,6 +17,7 @@ typedef struct {
     bp_solver_stats stats;
     double wall_s;
     int exact;             /* 1: evaluated by the closed form, no CVODE             */
+    bp_method method;      /* the method that ran (auto resolved to erk or bdf)     */
 } bp_run_result;
 
 /* Run the model.  Returns 0, 3 on a solver failure (err: CVODE flag, time reached, hint),

@@ -1,6 +1,8 @@
-/* solver.h - the one CVODE driver every bpsim model runs on: BDF (Newton; dense or KLU
- * with the model's analytic Jacobian) or Adams (fixed point), every SUNDIALS call checked
- * by one helper, stop times for breakpoints, statistics accumulated across re-inits. */
+/* solver.h - the one solver interface every bpsim model runs on: CVODE's BDF (Newton;
+ * dense or KLU with the model's analytic Jacobian) or Adams (fixed point), or ARKODE's
+ * explicit Runge-Kutta ERKStep (order 4, 6 or 8) for the non-stiff runs; each is a step
+ * type behind the same calls (steptype.h, docs/solvers.md), every SUNDIALS call checked,
+ * stop times for breakpoints, statistics accumulated across re-inits. */
 #ifndef BPSIM_SOLVER_H
 #define BPSIM_SOLVER_H
 
@@ -23,7 +25,11 @@ typedef struct {
 } bp_ode;
 
 typedef struct {
-    bp_method method;              /* BDF or ADAMS (EXACT never reaches the solver) */
+    bp_method method;              /* BDF, ADAMS or ERK (EXACT and AUTO never reach it) */
+    int erk_order;                 /* ERK: 4, 6 or 8 (solver.erk_order)             */
+    double omega_max_rad_s;        /* ERK: highest frequency of the system; the step is
+                                      kept inside the pair's stability limit on the
+                                      imaginary axis, beta / omega (0: no limit)       */
     bp_linsolver linear_solver;    /* AUTO picks by size                            */
     double rtol, atol;
     long max_steps;
@@ -34,7 +40,7 @@ typedef struct {
     long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, nonlin_conv_fails,
          err_test_fails, reinits;
     double last_step_s;
-    const char *linear_solver;     /* "dense", "klu" or "none" (Adams)              */
+    const char *linear_solver;     /* "dense", "klu" or "none" (Adams, ERK)         */
 } bp_solver_stats;
 
 typedef struct bp_solver bp_solver;
@@ -73,25 +79,37 @@ int bp_solver_auto_klu(const bp_jacpattern *p);
 
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c);
 
-/* Create and initialise CVODE at (t0, y0).  On failure returns a non-zero status and
+/* Create and initialise the integrator of o->method at (t0, y0).  On failure returns a non-zero status and
  * writes a message into err (size errlen). */
 int bp_solver_create(const bp_ode *ode, const bp_solver_opts *o, double t0, const double *y0,
                      bp_solver **out, char *err, size_t errlen);
-/* Restart at (t0, y0) after a discontinuity (CVodeReInit; statistics are kept). */
+/* Restart at (t0, y0) after a discontinuity (CVodeReInit, ERKStepReInit; statistics are
+ * kept). */
 int bp_solver_reinit(bp_solver *s, double t0, const double *y0);
 /* Never step past tstop (must be set again after each stop in SUNDIALS 6.4). */
 int bp_solver_set_stop(bp_solver *s, double tstop);
-/* Integrate to tout (CV_NORMAL) or one internal step (one_step = 1).  Writes the time
- * reached and y there.  Returns 0 or the (negative) CVODE flag; on failure err holds the
- * flag name, the time reached and a hint. */
+/* Integrate to tout (normal mode) or one internal step (one_step = 1).  Writes the time
+ * reached and y there.  Returns 0 or the (negative) SUNDIALS flag; on failure err holds
+ * the flag name, the time reached and a hint.  In normal mode ERK lands on tout exactly
+ * (its dense output is of lower order than its steps); CVODE interpolates. */
 int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached, double *y,
                       char *err, size_t errlen);
-/* Interpolated y (k = 0) or its k-th derivative at t within the last step (CVodeGetDky). */
+/* Interpolated y (k = 0) or its k-th derivative at t within the last step (CVodeGetDky,
+ * ERKStepGetDky). */
 int bp_solver_dky(bp_solver *s, double t, int k, double *out);
 void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st);
 void bp_solver_free(bp_solver *s);
+/* 1 when the solver's dense output is of lower order than its steps, so a driver that
+ * wants full accuracy at its output times must stop there (ERK); 0 for CVODE. */
+int bp_solver_lands_on_outputs(const bp_solver *s);
+/* The order-`order` ERK pair (4, 6, 8): its stage count and its stability limit on the
+ * imaginary axis, beta = the largest h w for which the undamped oscillation y' = i w y
+ * does not grow (computed from the Butcher table).  Returns 0 or -1 (no such order). */
+int bp_solver_erk_stability(int order, double *beta, int *stages);
+/* "cvode" or "erk". */
+const char *bp_solver_type_name(const bp_solver *s);
 
-/* Reuse of the CVODE memory across runs (a sweep worker's consecutive points): a slot
+/* Reuse of the integrator memory across runs (a sweep worker's consecutive points): a slot
  * keeps the solver of the last run.  bp_solver_acquire recycles it when the new problem
  * has the same size, method, resolved linear solver (dense / KLU) and Jacobian pattern
  * (n, colptr, rowind equal): CVodeReInit, then the tolerances, max_steps and max_step

@@ -47,7 +47,7 @@ command -v "$CC" >/dev/null 2>&1 || { echo "fuzz: $CC not found (apt-get install
 # The Makefile's preprocessor flags and libraries (asked from make itself, so the two
 # cannot drift apart; the defaults are used only when make cannot answer).
 cppflags="-Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
-ldlibs="-lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+ldlibs="-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunmatrixdense \
 -lsundials_sunlinsoldense -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
 -lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint -llapacke -lopenblas \
 -linih -lcjson -lm"
