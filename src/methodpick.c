@@ -24,7 +24,8 @@ static double norm2(const double *x, int n)
     return sqrt(s);
 }
 
-/* Power iteration on J^2: |lambda_max(J^2)| = w_max^2; 200 iterations at most, done when
+/* Power iteration on J^2: |lambda_max(J^2)| = w_max^2; 200 iterations at most (fewer on a
+ * large Jacobian), done when
  * the estimate moves by < 1e-6 relative (the top beam modes are well separated, the
  * cable's (j - 1/2) pi c / lc ladder is not: the estimate then lies between its two
  * highest frequencies, within 4 % at 25 modes). */
@@ -34,8 +35,10 @@ static double power_j2(const bp_jacpattern *p, const double *vals, double *v, do
     int n = p->n;
     for (int i = 0; i < n; ++i)
         v[i] = 1.0 + 0.5 * sin(1.0 + i);
+    /* at most ~4e7 flops on a large Jacobian (20 iterations at the fewest) */
+    int iters = (int)fmax(20.0, fmin(200.0, 1e7 / (p->nnz + 1.0)));
     double lam = 0.0, nv = norm2(v, n);
-    for (int it = 0; it < 200 && nv > 0.0; ++it) {
+    for (int it = 0; it < iters && nv > 0.0; ++it) {
         for (int i = 0; i < n; ++i)
             v[i] /= nv;
         csc_matvec(p, vals, v, w);
@@ -176,12 +179,20 @@ int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e)
     double erk_acc = per_rad(ERK_STEPS_PER_RAD[row], c->rtol) * rad;
     /* every mode, damped or not, must stay inside the stability region all run */
     double erk_stab = e->omega_max_rad_s * e->run_s / (0.9 * e->erk_beta);
-    e->erk_steps = fmax(erk_acc, erk_stab) + ERK_STEPS_PER_OUTPUT * outputs;
-    e->bdf_steps = per_rad(BDF_STEPS_PER_RAD, c->rtol) * rad;
+    /* both are capped at solver.max_step_s and at the smallest delay (dde.c) */
+    double hcap = c->max_step_s > 0 ? c->max_step_s : INFINITY;
+    for (int i = 0; m->delay && i < m->delay->n_delays; ++i)
+        if (m->delay->delays_s[i] > 0)
+            hcap = fmin(hcap, m->delay->delays_s[i]);
+    double capped = isfinite(hcap) ? e->run_s / hcap : 0.0;
+    e->erk_steps = fmax(fmax(erk_acc, erk_stab), capped) + ERK_STEPS_PER_OUTPUT * outputs;
+    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, c->rtol) * rad, capped);
     /* cost in BDF-step units */
     e->erk_cost = e->erk_steps * ERK8_STEP_COST_OVER_BDF * stages / 13.0;
     e->bdf_cost = e->bdf_steps;
     e->choice = e->erk_cost < e->bdf_cost ? BP_METHOD_ERK : BP_METHOD_BDF;
+    /* stiff: the explicit method is held by its stability limit, not by the accuracy */
+    e->stiff = e->choice == BP_METHOD_BDF && erk_stab > erk_acc;
     return 0;
 }
 

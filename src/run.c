@@ -276,7 +276,7 @@ int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_res
             opts.omega_max_rad_s = me.omega_max_rad_s;
             if (c->method == BP_METHOD_AUTO)
                 opts.method = me.choice;
-            else if (me.choice == BP_METHOD_BDF)
+            else if (me.stiff)
                 bp_method_warn_stiff(&me);
         } else if (c->method == BP_METHOD_AUTO) {
             opts.method = BP_METHOD_BDF;   /* no estimate: the method that never fails it */

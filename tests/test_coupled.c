@@ -361,8 +361,12 @@ static void test_energy(void)
         {"distributed N=8", BP_CABLE_DISTRIBUTED, 8, 0},
         {"rigid + axial (2 bar modes)", BP_CABLE_RIGID, 1, 1},
         {"distributed N=4 + axial (2 bar modes)", BP_CABLE_DISTRIBUTED, 4, 1}};
-    for (int i = 0; i < 5; ++i) {
+    /* on BDF and on the order-8 explicit Runge-Kutta pair (solver.method = erk) */
+    for (int k = 0; k < 10; ++k) {
+        int i = k % 5;
+        bp_method meth = k < 5 ? BP_METHOD_BDF : BP_METHOD_ERK;
         bp_case c = paper_case(0.1, v[i].cm);
+        c.method = meth;
         c.segments = v[i].segs;
         c.axial_on = v[i].axial;
         c.axial_modes = 2;
@@ -370,17 +374,21 @@ static void test_energy(void)
         c.t_end_s = 8.0;
         double Edyn, th;
         double d1 = energy_drift(c, 1e-6, &Edyn, &th), d2 = energy_drift(c, 1e-9, NULL, NULL);
-        char what[128];
-        printf("  %s: E - E_static = %.4g J after t_s, max theta %.3f rad\n", v[i].name, Edyn,
-               th);
-        snprintf(what, sizeof what, "%s: energy drift after t_s / rtol (rtol 1e-6)", v[i].name);
+        char what[160];
+        const char *mn = bp_method_name(meth);
+        printf("  %s, %s: E - E_static = %.4g J after t_s, max theta %.3f rad\n", v[i].name, mn,
+               Edyn, th);
+        snprintf(what, sizeof what, "%s, %s: energy drift after t_s / rtol (rtol 1e-6)",
+                 v[i].name, mn);
         CHECK_ABS(what, d1 / 1e-6, 0.0, 2000.0);
-        snprintf(what, sizeof what, "%s: energy drift after t_s / rtol (rtol 1e-9)", v[i].name);
+        snprintf(what, sizeof what, "%s, %s: energy drift after t_s / rtol (rtol 1e-9)",
+                 v[i].name, mn);
         CHECK_ABS(what, d2 / 1e-9, 0.0, 2000.0);
         printf("       (drift %.2e -> %.2e)\n", d1, d2);
         if (v[i].axial)   /* the step is set by resolving the bar (1.6e3, 4.8e3 rad/s), */
             continue;     /* not by rtol: both runs are already that accurate           */
-        snprintf(what, sizeof what, "%s: drift falls >= 30x for 1000x tighter rtol", v[i].name);
+        snprintf(what, sizeof what, "%s, %s: drift falls >= 30x for 1000x tighter rtol",
+                 v[i].name, mn);
         CHECK(what, d2 * 30.0 <= d1);
     }
 }

@@ -17,6 +17,8 @@ typedef struct {
     double bdf_steps;         /* expected steps: accuracy on active_rad                   */
     double erk_cost, bdf_cost;/* expected work, in units of one BDF step                  */
     bp_method choice;         /* BP_METHOD_ERK or BP_METHOD_BDF                           */
+    int stiff;                /* 1: bdf chosen and erk held by its stability limit rather
+                                 than by the tolerance (erk warns)                       */
 } bp_method_estimate;
 
 /* Highest frequency of the model's linearisation at (t, y): sqrt of the spectral radius of
@@ -28,7 +30,7 @@ int bp_model_omega_max(bp_model *m, double t, const double *y, double *omega_rad
  * Returns 0 or -1 (no estimate: then auto takes bdf). */
 int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e);
 
-/* Once per process, on stderr: the case is stiff for erk, the estimate, and that bdf is the
+/* Once per process, on stderr (when e->stiff): the case is stiff for erk, the estimate, and that bdf is the
  * method for it. */
 void bp_method_warn_stiff(const bp_method_estimate *e);
 

@@ -1,8 +1,9 @@
 /* fuzz_run.c - libFuzzer target: a whole `run` with fuzzed parameters and a tiny time span.
  *
  * The input bytes choose a model type (linear, cable, axial, delayed, and coupled, which
- * must be refused cleanly while it does not exist), a method (bdf, adams, exact), a linear
- * solver (auto, dense, klu), and up to 12 `--set` overrides of the base case (common.c).
+ * must be refused cleanly while it does not exist), a method (bdf, adams, exact, erk,
+ * auto), a linear solver (auto, dense, klu), and up to 12 `--set` overrides of the base
+ * case (common.c).
  * Each override draws its value inside the key's allowed range, at a bound, just outside
  * it, or at a special point: cantilever roots for kappa_o (the coalescence points), the
  * clamped-pinned roots (a mode exactly at w~ = 1, the pendulum's pole), a base frequency
@@ -310,6 +311,10 @@ static long bp_fuzz_step_cap(const bp_case *c, const bp_model *m)
     /* + the per-state work of a step (RHS, Jacobian, vector operations under ASan): a
      * 10000-segment chain measured 30 ms per step, 6x the factorisation estimate */
     double per_step = (dense_ls ? n * n * n / 3.0 : nnz * nnz / n) + 500.0 * n;
+    /* an explicit step: 13 RHS evaluations and 13-vector combinations, no factorisation;
+     * erk and auto also estimate w_max by power iteration once (<= 4e7 flops) */
+    if (c->method == BP_METHOD_ERK || c->method == BP_METHOD_AUTO)
+        per_step = fmax(per_step, 13.0 * 500.0 * n + 13.0 * nnz);
     double segments = ceil(c->t_end_s / c->dt_s) + 2.0 + m->n_breaks;
     double cap = BP_FUZZ_WORK_FLOPS / (segments * per_step);
     return cap < 3.0 ? 3 : cap > 1e9 ? 1000000000L : (long)cap;
@@ -386,8 +391,11 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
         static const char *const methods[] = {"bdf", "bdf", "adams", "exact"};
         static const char *const solvers[] = {"auto", "dense", "klu"};
         unsigned sel = bp_fuzz_u8(&b);
+        /* the top 16 selector values: the explicit Runge-Kutta pair or auto (the others
+         * keep the mapping the corpus and the regressions were recorded with) */
+        const char *method = sel >= 248 ? "auto" : sel >= 240 ? "erk" : methods[(sel / 10) % 4];
         if (bp_fuzz_apply(&c, "model.type", types[sel % 10]) ||
-            bp_fuzz_apply(&c, "solver.method", methods[(sel / 10) % 4]) ||
+            bp_fuzz_apply(&c, "solver.method", method) ||
             bp_fuzz_apply(&c, "solver.linear_solver", solvers[(sel / 40) % 3]))
             bp_fuzz_fail("a valid enum was refused");
 
@@ -493,13 +501,14 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
     if (rc) {
         if ((rc != 2 && rc != 3) || !msg[0])
             bp_fuzz_fail("bp_run returned %d with message '%s'", rc, msg);
-        if (strstr(msg, "CVODE failed") && (!strstr(msg, " at t = ") || !strstr(msg, "hint: ")))
+        if ((strstr(msg, "CVODE failed") || strstr(msg, "ERKStep failed")) &&
+            (!strstr(msg, " at t = ") || !strstr(msg, "hint: ")))
             bp_fuzz_fail("solver failure without the time reached or a hint: %s", msg);
         /* flags that mean bpsim drove CVODE wrongly, whatever the parameters: a segment
          * too short to integrate (a breakpoint within round-off of an output time) */
         const char *skip = getenv("BP_FUZZ_SKIP");   /* e.g. "A": skip the regressions named A-* */
         if ((!skip || !strchr(skip, 'A')) &&
-            (strstr(msg, "CV_TOO_CLOSE") ||
+            (strstr(msg, "CV_TOO_CLOSE") || strstr(msg, "ARK_TOO_CLOSE") ||
              (strstr(msg, "CV_ILL_INPUT") && bp_fuzz_negligible_segment(msg, c.t_end_s))))
             bp_fuzz_fail("an accepted case makes the run loop misuse CVODE: %s", msg);
     } else {

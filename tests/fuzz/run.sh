@@ -92,7 +92,7 @@ ASAN_OPTIONS=detect_leaks=0 "$B/keys" | sed -n 's/^| `\([a-z_]*\)\.\([A-Za-z0-9_
   cut -d' ' -f2 "$B/keys.txt" | sort -u | sed 's/.*/"&"/'
   for w in ' = ' '=' '\x0a' '; ' '# ' 'inf' '-inf' 'nan' 'true' 'false' '1e308' '1e-308' \
            '4.9e-324' '0x1p-3' ',' 'linear' 'cable' 'axial' 'delayed' 'coupled' 'bdf' \
-           'adams' 'exact' 'dense' 'klu' 'auto' 'comoving' 'rest' 'prescribed' \
+           'adams' 'exact' 'erk' 'dense' 'klu' 'auto' 'comoving' 'rest' 'prescribed' \
            'rigid' 'spring' 'distributed' '1.875104068711961' '3.926602312047919'; do
     echo "\"$w\""
   done
@@ -100,7 +100,7 @@ ASAN_OPTIONS=detect_leaks=0 "$B/keys" | sed -n 's/^| `\([a-z_]*\)\.\([A-Za-z0-9_
 {
   sed 's/\(.*\) \(.*\)/"\1.\2="/' "$B/keys.txt"
   for w in '\x0a' 'inf' 'nan' 'true' 'false' '1e308' ',' '-0' 'linear' 'cable' 'axial' \
-           'exact' 'adams' 'klu' 'dense' 'rest' '1e-300' '0x1p-3'; do echo "\"$w\""; done
+           'exact' 'adams' 'erk' 'klu' 'dense' 'rest' '1e-300' '0x1p-3'; do echo "\"$w\""; done
 } > "$B/set.dict"
 cp "$B/set.dict" "$B/run.dict"
 for w in 'NPTS=' 'DT=' ' SEC' 'NPTS, DT' 'time_s,value' ',' '\x0a' '\x0d\x0a' '# ' 'nan' 'inf' \

@@ -1,0 +1,306 @@
+/* test_erk.c - the explicit Runge-Kutta step type (solver.method = erk, solver_erk.c) and
+ * solver.method = auto (methodpick.c), docs/solvers.md.
+ *
+ * 1. The linear paper case on ERK (order 8) against the exact closed form of every modal
+ *    equation (solver.method = exact): every column within 1e-8 of its peak at rtol 1e-10;
+ *    orders 6 and 4 converge too.
+ * 2. The statistics: RHS evaluations per step as the table says (13 stages, the first
+ *    reused), re-inits at the base stop accumulated like CVODE's.
+ * 3. A solver failure names the ERKStep flag, the time reached and the key to change.
+ * 4. The delayed model (Fig. 8 case, 2 s) on ERK against the same model on BDF at tight
+ *    tolerances (closer than BDF at a looser one) (the DDE oracles are in test_history.c, the coupled model's energy
+ *    balance on ERK in test_coupled.c).
+ * 5. The highest frequency from the Jacobian (power iteration on J^2) against the modal
+ *    frequencies; the stability limit on the imaginary axis of each pair.
+ * 6. auto: the run equals the explicit run of the method the rule chose, and a damped
+ *    many-mode case (the stiff case) goes to bdf.
+ * 7. A recycled ERK solver (sweep workers) gives the same rows as a new one. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bpsim/case.h"
+#include "bpsim/methodpick.h"
+#include "bpsim/model.h"
+#include "bpsim/run.h"
+#include "support/check.h"
+#include "support/paper_case.h"
+
+static int run_case(const bp_case *c, bp_run_result *r, char *err, size_t errlen)
+{
+    bp_model *m;
+    if (bp_model_create(c, &m, err, errlen)) {
+        printf("model: %s\n", err);
+        return -1;
+    }
+    int rc = bp_run(c, m, r, err, errlen);
+    bp_model_free(m);
+    return rc;
+}
+
+/* max over the columns of max_i |a - b| / max_i |b| (columns whose peak is 0 skipped) */
+static double worst_rel(const bp_table *a, const bp_table *b, int *col)
+{
+    double w = 0.0;
+    for (int k = 1; k < b->ncols; ++k) {
+        double e = 0.0, s = 0.0;
+        for (long i = 0; i < a->nrows && i < b->nrows; ++i) {
+            e = fmax(e, fabs(bp_table_at(a, i, k) - bp_table_at(b, i, k)));
+            s = fmax(s, fabs(bp_table_at(b, i, k)));
+        }
+        if (s > 0 && e / s > w) {
+            w = e / s;
+            if (col) *col = k;
+        }
+    }
+    return a->nrows == b->nrows ? w : INFINITY;
+}
+
+static void test_linear_exact(void)
+{
+    printf("1. linear paper case on erk against the exact closed form\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+    c.method = BP_METHOD_EXACT;
+    bp_run_result ex;
+    if (run_case(&c, &ex, err, sizeof err)) {
+        CHECK("exact run", 0);
+        return;
+    }
+    c.method = BP_METHOD_ERK;
+    c.atol = 1e-14;
+    int orders[3] = {8, 6, 4};
+    for (int o = 0; o < 3; ++o) {
+        double e[2] = {INFINITY, INFINITY};
+        for (int k = 0; k < 2; ++k) {
+            c.erk_order = orders[o];
+            c.rtol = k ? 1e-10 : 1e-7;
+            bp_run_result r;
+            int col = 0;
+            if (run_case(&c, &r, err, sizeof err) == 0) {
+                e[k] = worst_rel(&r.history, &ex.history, &col);
+                printf("     order %d rtol %.0e: worst column %s, |err| / peak %.2e, %ld steps, "
+                       "%ld RHS\n", orders[o], c.rtol, r.history.names[col], e[k],
+                       r.stats.steps, r.stats.rhs_evals);
+            } else {
+                printf("     run: %s\n", err);
+            }
+            bp_run_result_free(&r);
+        }
+        char what[128];
+        if (orders[o] == 8) {
+            CHECK_ABS("order 8, rtol 1e-10: every column within 1e-8 of its peak", e[1], 0.0,
+                      1e-8);
+            CHECK_ABS("order 8, rtol 1e-7: every column within 1e-5 of its peak", e[0], 0.0,
+                      1e-5);
+        }
+        snprintf(what, sizeof what, "order %d: rtol 1e-7 -> 1e-10 cuts the error >= 10x",
+                 orders[o]);
+        CHECK(what, e[1] * 10.0 <= e[0]);
+    }
+    bp_run_result_free(&ex);
+}
+
+static void test_stats_and_failure(void)
+{
+    printf("2./3. statistics, re-init at the base stop, failure message\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+    c.method = BP_METHOD_ERK;
+    c.t_end_s = 4.0;
+    c.duration_s = 1.25;            /* base stop: one breakpoint */
+    bp_test_validate(&c);
+    bp_run_result r;
+    int rc = run_case(&c, &r, err, sizeof err);
+    CHECK("erk run with a base stop", rc == 0);
+    if (rc == 0) {
+        double per = (double)r.stats.rhs_evals / (double)(r.stats.steps + r.stats.err_test_fails);
+        printf("     %ld steps, %ld RHS, %ld error-test failures, %ld re-inits: %.2f RHS per "
+               "attempt\n", r.stats.steps, r.stats.rhs_evals, r.stats.err_test_fails,
+               r.stats.reinits, per);
+        CHECK("one re-init (the base stop), statistics accumulated across it",
+              r.stats.reinits == 1 && r.stats.steps > 100);
+        /* Fehlberg 13-7-8: 12 new stages per attempt, the first stage is the previous
+         * step's end slope; plus one evaluation per (re)start */
+        CHECK_ABS("RHS evaluations per attempt = 12 (+ restarts)", per, 12.0, 0.2);
+        CHECK("no linear solver", !strcmp(r.stats.linear_solver, "none"));
+        bp_run_result_free(&r);
+    }
+    c.max_steps = 20;
+    rc = run_case(&c, &r, err, sizeof err);
+    printf("     max_steps = 20: %s\n", err);
+    CHECK("max_steps exhausted: exit status 3", rc == 3);
+    CHECK("the message names the flag, the time reached and the key",
+          strstr(err, "ERKStep failed with ARK_TOO_MUCH_WORK at t = ") &&
+          strstr(err, "solver.max_steps") && strstr(err, "solver.method = bdf"));
+    bp_run_result_free(&r);
+}
+
+static void test_delayed(void)
+{
+    printf("4. delayed model (Fig. 8 case, 2 s, delay 1 ms) on erk against bdf\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_DELAYED, 0.10);
+    c.delay_s = 1e-3;
+    c.t_end_s = 2.0;
+    c.atol = 1e-15;
+    bp_test_validate(&c);
+    /* bdf at 1e-12 is the reference; bdf's own error there is ~2e-6 of the peak of the
+     * small difference columns (dwL_m: 1e-11 vs 1e-12), erk's (1e-9 vs 1e-11) 2e-9 */
+    struct { bp_method m; double rtol; } v[3] = {
+        {BP_METHOD_BDF, 1e-12}, {BP_METHOD_ERK, 1e-10}, {BP_METHOD_BDF, 1e-9}};
+    bp_run_result r[3];
+    int ok = 1;
+    for (int k = 0; k < 3 && ok; ++k) {
+        c.method = v[k].m;
+        c.rtol = v[k].rtol;
+        ok = run_case(&c, &r[k], err, sizeof err) == 0;
+    }
+    CHECK("three runs", ok);
+    if (!ok)
+        return;
+    int col = 0;
+    double e = worst_rel(&r[1].history, &r[0].history, &col);
+    double eb = worst_rel(&r[2].history, &r[0].history, NULL);
+    printf("     erk rtol 1e-10 vs bdf 1e-12: worst column %s, |diff| / peak %.2e (%ld vs %ld "
+           "steps); bdf 1e-9 vs 1e-12: %.2e\n", r[1].history.names[col], e, r[1].stats.steps,
+           r[0].stats.steps, eb);
+    CHECK_ABS("erk = bdf within 1e-5 of every column's peak", e, 0.0, 1e-5);
+    CHECK("erk at 1e-10 is closer to the reference than bdf at 1e-9, by >= 3x", 3.0 * e < eb);
+    CHECK("erk: step capped at the delay (>= 2000 steps in 2 s)", r[1].stats.steps >= 2000);
+    for (int k = 0; k < 3; ++k)
+        bp_run_result_free(&r[k]);
+}
+
+static void test_frequency_and_stability(void)
+{
+    printf("5. highest frequency from the Jacobian, stability limits\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+    bp_model *m;
+    if (bp_model_create(&c, &m, err, sizeof err)) {
+        CHECK("model", 0);
+        return;
+    }
+    double w = 0.0;
+    CHECK("power iteration", bp_model_omega_max(m, 0.0, m->y0, &w) == 0);
+    double wtop = m->flex->omega_rad_s[m->flex->n - 1];
+    printf("     %.6g rad/s from J, top modal frequency %.6g rad/s\n", w, wtop);
+    CHECK_REL("w_max(J) = the highest modal frequency", w, wtop, 1e-4);
+    bp_model_free(m);
+    double beta[3];
+    int stages[3], orders[3] = {4, 6, 8};
+    for (int k = 0; k < 3; ++k) {
+        CHECK("stability limit computed",
+              bp_solver_erk_stability(orders[k], &beta[k], &stages[k]) == 0);
+        printf("     order %d: %d stages, |R(i y)| <= 1 up to y = %.3f\n", orders[k], stages[k],
+               beta[k]);
+    }
+    /* any explicit s-stage method: |R(iy)| grows like |y|^s / s!-ish, so beta is finite,
+     * and an order >= 4 method is stable on a stretch of the imaginary axis
+     * (R = e^z + O(z^5): |R(iy)| = 1 - c y^6 + ...); every pair here has 0 < beta < s */
+    CHECK("0 < beta < stages for every pair", beta[0] > 0 && beta[0] < stages[0] &&
+          beta[1] > 0 && beta[1] < stages[1] && beta[2] > 0 && beta[2] < stages[2]);
+    CHECK("stage counts 5, 8, 13", stages[0] == 5 && stages[1] == 8 && stages[2] == 13);
+    CHECK("no order 5", bp_solver_erk_stability(5, &beta[0], &stages[0]) != 0);
+}
+
+static void test_auto(void)
+{
+    printf("6. auto\n");
+    char err[512];
+    struct { const char *name; double zeta; int modes; double rtol, dt, t_end; } v[] = {
+        {"paper, 1 output/s, rtol 1e-10", 0.0, 10, 1e-10, 1.0, 20.0},
+        {"paper, 0.01 s outputs, rtol 1e-8", 0.0, 10, 1e-8, 0.01, 20.0},
+        {"40 modes, damping 0.05 (stiff)", 0.05, 40, 1e-8, 0.01, 2.0}};
+    for (int k = 0; k < 3; ++k) {
+        bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+        c.damping_ratio = v[k].zeta;
+        c.flex_modes = v[k].modes;
+        c.rtol = v[k].rtol;
+        c.dt_s = v[k].dt;
+        c.t_end_s = v[k].t_end;
+        c.method = BP_METHOD_AUTO;
+        bp_test_validate(&c);
+        bp_model *m;
+        if (bp_model_create(&c, &m, err, sizeof err)) {
+            CHECK("model", 0);
+            continue;
+        }
+        bp_method_estimate me;
+        CHECK("estimate", bp_method_estimate_run(&c, m, &me) == 0);
+        bp_run_result ra, rx;
+        int ok = bp_run(&c, m, &ra, err, sizeof err) == 0;
+        bp_model_free(m);
+        printf("     %s: w_max %.4g rad/s, %.4g active rad; erk %.3g steps (cost %.3g), bdf "
+               "%.3g (cost %.3g) -> %s\n", v[k].name, me.omega_max_rad_s, me.active_rad,
+               me.erk_steps, me.erk_cost, me.bdf_steps, me.bdf_cost,
+               bp_method_name(me.choice));
+        c.method = me.choice;
+        ok = ok && run_case(&c, &rx, err, sizeof err) == 0;
+        CHECK("auto and explicit runs", ok);
+        if (!ok)
+            continue;
+        CHECK("auto ran the chosen method", ra.method == me.choice);
+        CHECK("auto = the explicit run of that method, every row",
+              ra.history.nrows == rx.history.nrows &&
+              !memcmp(ra.history.data, rx.history.data,
+                      (size_t)ra.history.nrows * (size_t)ra.history.ncols * sizeof(double)));
+        if (v[k].zeta > 0)
+            CHECK("the damped 40-mode case goes to bdf", me.choice == BP_METHOD_BDF);
+        if (v[k].dt >= 1.0)
+            CHECK("few outputs at rtol 1e-10: erk", me.choice == BP_METHOD_ERK);
+        bp_run_result_free(&ra);
+        bp_run_result_free(&rx);
+    }
+}
+
+static void test_reuse(void)
+{
+    printf("7. a recycled erk solver\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+    c.method = BP_METHOD_ERK;
+    c.t_end_s = 3.0;
+    bp_test_validate(&c);
+    bp_solver_slot slot = {0};
+    bp_run_result r[3];
+    int ok = 1;
+    for (int k = 0; k < 3; ++k) {
+        bp_case ck = c;
+        ck.mass_kg = k == 1 ? 0.09 : 0.07;      /* another point in between */
+        bp_model *m;
+        ok = ok && bp_model_create(&ck, &m, err, sizeof err) == 0;
+        if (!ok)
+            break;
+        ok = bp_run_reuse(&ck, m, &slot, &r[k], err, sizeof err) == 0;
+        bp_model_free(m);
+    }
+    CHECK("three runs", ok);
+    if (ok) {
+        CHECK("one solver created, recycled twice", slot.created == 1 && slot.reused == 2);
+        CHECK("the recycled run = the first, every row and every statistic",
+              r[0].history.nrows == r[2].history.nrows &&
+              !memcmp(r[0].history.data, r[2].history.data,
+                      (size_t)r[0].history.nrows * (size_t)r[0].history.ncols *
+                          sizeof(double)) &&
+              r[0].stats.steps == r[2].stats.steps &&
+              r[0].stats.rhs_evals == r[2].stats.rhs_evals);
+        for (int k = 0; k < 3; ++k)
+            bp_run_result_free(&r[k]);
+    }
+    bp_solver_slot_clear(&slot);
+}
+
+int main(void)
+{
+    bp_check_begin("erk");
+    test_linear_exact();
+    test_stats_and_failure();
+    test_delayed();
+    test_frequency_and_stability();
+    test_auto();
+    test_reuse();
+    return bp_check_end();
+}

@@ -1,0 +1,70 @@
+#!/bin/sh
+# test_erk.sh - solver.method = erk / auto and solver.erk_order from the command line
+# (docs/solvers.md): the stiffness warning (once, on stderr, with the estimate and the
+# advice), a refused order, what summary.json records, a sweep on erk with the worker's
+# solver recycling on and off.
+set -u
+BPSIM=${BPSIM:-build/bpsim}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0; n=0
+ok()  { n=$((n+1)); echo "  ok   $1"; }
+bad() { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
+check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
+case=cases/paper.ini
+
+echo "1. the stiffness warning: 40 flexural modes, damping ratio 0.05, on erk"
+"$BPSIM" run "$case" --set model.flex_modes=40 --set beam.damping_ratio=0.05 \
+  --set solver.method=erk --set solver.t_end_s=3 --set output.snapshots_s= \
+  -o "$tmp/stiff" >"$tmp/stiff.out" 2>"$tmp/stiff.err"
+check $? "the stiff case runs (exit 0): erk does not refuse it"
+[ "$(grep -c 'stiff for solver.method = erk' "$tmp/stiff.err")" = 1 ]
+check $? "warned exactly once"
+grep -q 'highest modal frequency [0-9.e+]* rad/s x run length 3 s' "$tmp/stiff.err" &&
+  grep -q 'expect about' "$tmp/stiff.err" && grep -q 'solver.method = bdf is the method' "$tmp/stiff.err"
+check $? "the warning gives w_max x run length, the expected steps, and names bdf"
+"$BPSIM" run "$case" --set solver.method=erk --set solver.t_end_s=1 --set output.snapshots_s= \
+  -o "$tmp/plain" >/dev/null 2>"$tmp/plain.err"
+[ $? = 0 ] && ! grep -q stiff "$tmp/plain.err"
+check $? "the undamped 10-mode paper case on erk: no warning"
+
+echo "2. solver.erk_order"
+"$BPSIM" run "$case" --set solver.method=erk --set solver.erk_order=5 -o "$tmp/o5" \
+  >/dev/null 2>"$tmp/o5.err"
+rc=$?
+[ $rc = 2 ] && grep -q 'solver.erk_order = 5' "$tmp/o5.err" && grep -q '4, 6 or 8' "$tmp/o5.err"
+check $? "erk_order = 5 refused (exit 2) naming key, value and the allowed orders"
+for o in 4 6 8; do
+  "$BPSIM" run "$case" --set solver.method=erk --set solver.erk_order=$o --set solver.t_end_s=1 \
+    --set output.snapshots_s= -o "$tmp/o$o" >/dev/null 2>&1
+  check $? "erk_order = $o runs"
+done
+
+echo "3. summary.json"
+grep -q '"method":[[:space:]]*"erk"' "$tmp/plain/summary.json" &&
+  grep -q '"erk_order":[[:space:]]*8' "$tmp/plain/summary.json" &&
+  grep -q '"linear_solver":[[:space:]]*"none"' "$tmp/plain/summary.json" &&
+  grep -q '"rhs_evals"' "$tmp/plain/summary.json" && grep -q '"err_test_fails"' "$tmp/plain/summary.json"
+check $? "erk: method, erk_order, no linear solver, the same statistics keys as CVODE"
+"$BPSIM" run "$case" --set solver.t_end_s=1 --set output.snapshots_s= -o "$tmp/bdf" >/dev/null 2>&1
+! grep -q erk_order "$tmp/bdf/summary.json"
+check $? "bdf: no erk_order in the echo (the other methods' summaries unchanged)"
+"$BPSIM" run "$case" --set solver.method=auto --set solver.t_end_s=1 --set output.snapshots_s= \
+  -o "$tmp/auto" >/dev/null 2>&1
+grep -q '"method":[[:space:]]*"auto"' "$tmp/auto/summary.json" &&
+  grep -Eq '"method_used":[[:space:]]*"(erk|bdf)"' "$tmp/auto/summary.json"
+check $? "auto: method auto and the method used"
+
+echo "4. a sweep on erk: recycled solvers give the same rows"
+for r in 1 0; do
+  BPSIM_SWEEP_REUSE=$r "$BPSIM" sweep cases/stiffness-sweep.ini --set solver.method=erk \
+    --set solver.t_end_s=2 --vary base.amplitude_m=0.005:0.03:4 -j 1 --no-progress \
+    -o "$tmp/sw$r" >/dev/null 2>&1 || bad "sweep reuse $r: exit $?"
+done
+sed 's/,[^,]*$//' "$tmp/sw1/sweep.csv" > "$tmp/a" 2>/dev/null
+sed 's/,[^,]*$//' "$tmp/sw0/sweep.csv" > "$tmp/b" 2>/dev/null
+[ -s "$tmp/a" ] && cmp -s "$tmp/a" "$tmp/b"
+check $? "rows identical with and without the worker's reuse"
+
+echo "erk cli: $n checks, $fail failed"
+[ $fail = 0 ]
