@@ -274,7 +274,7 @@ bpsim_status bpsim_result_stats(const bpsim_result *r, bpsim_stats *st)
     const bp_solver_stats *s = &r->r.stats;
     memset(st, 0, sizeof *st);
     snprintf(st->method, sizeof st->method, "%s",
-             r->r.exact ? "exact" : bp_method_name(r->c.method));
+             r->r.exact ? "exact" : bp_method_name(r->r.method));
     snprintf(st->linear_solver, sizeof st->linear_solver, "%s",
              s->linear_solver ? s->linear_solver : "none");
     st->states = r->m->layout.n;

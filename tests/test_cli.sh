@@ -63,7 +63,7 @@ expect 2 "base.frequency_hz = 0.4Hz: not a finite number (allowed: (0, 10000] Hz
 mk 's/^t_end_s = 1/t_end_s = 1\nt_end_s = 2/'
 expect 2 "key given twice (first at line" "duplicate key" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
 mk 's/^\[solver\]/[solver]\nmethod = rk4/'
-expect 2 "solver.method = rk4: unknown value (allowed: bdf | adams | exact)" "bad enum" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+expect 2 "solver.method = rk4: unknown value (allowed: bdf | adams | exact | erk | auto)" "bad enum" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
 mk 's/^\[solver\]/[solver]\nmax_steps = 2.5/'
 expect 2 "solver.max_steps = 2.5: not an integer" "non-integer" -- "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
 mk 's/^dt_s = 0.1/dt_s = 5/'

@@ -13,7 +13,9 @@
  * 3. The modes ladder: the truncation error falls strictly from 1 to 2 to 4 modes, and the
  *    reference (8 modes) has error 0.
  * 4. A model without closed form (cable) states its reference: BDF at rtol/100.
- * 5. scripts/plot-converge.sh renders the work-precision PNG (when gnuplot is there). */
+ * 5. scripts/plot-converge.sh renders the work-precision PNG (when gnuplot is there).
+ * 6. --methods bdf,adams,erk: all three on the diagram; the ERK line has the slope of its
+ *    order against the work, err ~ steps^-8, on the linear case against the closed form. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,7 +31,7 @@
 
 typedef struct {
     char study[8], method[16], solver[16], output[32];
-    double rtol, err_max, err_rms;
+    double rtol, err_max, err_rms, steps;
     int modes;
 } row;
 
@@ -54,6 +56,7 @@ static int read_rows(const char *path, row *rows, int max)
         snprintf(r->output, sizeof r->output, "%s", f[5]);
         r->err_max = strtod(f[6], NULL);
         r->err_rms = strtod(f[7], NULL);
+        r->steps = strtod(f[10], NULL);
     }
     fclose(fp);
     return n;
@@ -293,6 +296,50 @@ int main(void)
     const row *c6 = find(rows, n, "rtol", "bdf", "klu", 1e-6, -1, "dTc_pivot_N");
     CHECK("cable model: dTc error against the tight run falls from rtol 1e-4 to 1e-6",
           c4 && c6 && c6->err_max < c4->err_max && c6->err_max > 0);
+
+    /* 6. all three methods on the work-precision diagram; the ERK line (order 8) has the
+     * slope of its order against the work, err ~ steps^-8, on the linear case against its
+     * exact closed form: 3 modes (so that the steps follow the accuracy of the modes that
+     * carry the error, not the stability of a barely excited top mode) and outputs every
+     * 0.5 s (so that landing on them does not set the steps); rtol 1e-6 .. 1e-11, where
+     * the error lies between the pre-asymptotic range and round-off (~1e-15 m) */
+    snprintf(out2, sizeof out2, "%s/conv-erk", dir);
+    char *argv3[] = {case_path, "--set", "output.dt_s=0.5", "--set", "model.flex_modes=3",
+                     "--rtol", "1e-6:1e-11:6", "--atol-scale", "1e-6",
+                     "--methods", "bdf,adams,erk", "--solvers", "klu", "--outputs", "wL_m",
+                     "-o", out2, "--no-plot"};
+    rc = bpsim_converge((int)(sizeof argv3 / sizeof argv3[0]), argv3);
+    snprintf(csv, sizeof csv, "%s/converge.csv", out2);
+    n = read_rows(csv, rows, 256);
+    CHECK("converge --methods bdf,adams,erk: exit 0, 3 series x 6 rtols", rc == 0 && n == 18);
+    double lx[6], ly[6], bdf_steps = 0.0, erk_steps = 0.0;
+    int np = 0;
+    for (int i = 0; i < n; ++i) {
+        const row *w = &rows[i];
+        if (fabs(w->rtol - 1e-10) > 1e-16)
+            continue;
+        if (!strcmp(w->method, "erk"))
+            erk_steps = w->steps;
+        else if (!strcmp(w->method, "bdf"))
+            bdf_steps = w->steps;
+    }
+    for (int i = 0; i < n && np < 6; ++i) {
+        const row *w = &rows[i];
+        if (strcmp(w->method, "erk") || !(w->err_max > 1e-14) || !(w->steps > 0))
+            continue;
+        lx[np] = w->steps;
+        ly[np] = w->err_max;
+        printf("     erk rtol %.0e: %.0f steps, max |wL err| %.3e m\n", w->rtol, w->steps,
+               w->err_max);
+        ++np;
+    }
+    double slope = np >= 4 ? bp_converge_slope(np, lx, ly) : NAN;
+    snprintf(what, sizeof what, "erk: slope d log err / d log steps = %.2f: order 8 (in [-9, "
+             "-6.8]; order 6 would give ~-6), %d points", slope, np);
+    CHECK(what, np >= 4 && slope >= -9.0 && slope <= -6.8);
+    snprintf(what, sizeof what, "rtol 1e-10: erk takes fewer steps than bdf (%.0f vs %.0f)",
+             erk_steps, bdf_steps);
+    CHECK(what, erk_steps > 0 && bdf_steps > erk_steps);
 
     /* 5. the work-precision plot */
     if (system("command -v gnuplot >/dev/null 2>&1") == 0) {

@@ -111,7 +111,8 @@ bpsim_status bpsim_result_peak(const bpsim_result *r, int col, double *max_abs,
 
 /* The integrator's statistics (summary.json "solver"). */
 typedef struct {
-    char method[16];          /* bdf, adams or exact                                   */
+    char method[16];          /* bdf, adams, exact or erk: the method that ran (auto
+                                 resolved to erk or bdf)                               */
     char linear_solver[16];   /* dense, klu or none                                    */
     int states;
     long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, nonlin_conv_fails,

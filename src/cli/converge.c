@@ -49,7 +49,8 @@ static const cli_opt conv_opts[] = {
     CLI_SET(conv_args, set, n_set),
     CLI_STR("rtol", 0, conv_args, rtol_spec, "SPEC",
             "a:b:n (n rtols geometrically from a to b) or a list; default 1e-2:1e-12:11"),
-    CLI_STR("methods", 0, conv_args, methods, "LIST", "bdf,adams (default both)"),
+    CLI_STR("methods", 0, conv_args, methods, "LIST",
+            "bdf,adams,erk (default bdf,adams; erk: the order-8 explicit pair)"),
     CLI_STR("solvers", 0, conv_args, solvers, "LIST",
             "BDF's linear solvers: dense,klu,auto (default dense,klu)"),
     CLI_STR("modes", 0, conv_args, modes, "LIST",
@@ -395,13 +396,14 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     char methods[4][32], solvers[4][32], outs[MAX_OUTPUTS][32], modes_txt[MAX_LADDER][32];
     int n_meth = split_list(a.methods, methods, 4), n_sol = split_list(a.solvers, solvers, 4);
     for (int i = 0; i < n_meth; ++i)
-        if (strcmp(methods[i], "bdf") && strcmp(methods[i], "adams")) n_meth = -1;
+        if (strcmp(methods[i], "bdf") && strcmp(methods[i], "adams") && strcmp(methods[i], "erk"))
+            n_meth = -1;
     for (int i = 0; i < n_sol; ++i)
         if (strcmp(solvers[i], "dense") && strcmp(solvers[i], "klu") && strcmp(solvers[i], "auto"))
             n_sol = -1;
     if (n_meth < 1 || n_sol < 1) {
-        fprintf(stderr, "bpsim converge: --methods takes bdf,adams and --solvers dense,klu,auto "
-                "(the exact closed form is the reference, not a ladder method)\n");
+        fprintf(stderr, "bpsim converge: --methods takes bdf,adams,erk and --solvers "
+                "dense,klu,auto (the exact closed form is the reference, not a ladder method)\n");
         return CLI_EXIT_BADINPUT;
     }
     const char *modes_key = a.modes_key ? a.modes_key
@@ -500,13 +502,14 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     /* the rtol ladder */
     int oom = 0;
     for (int mth = 0; mth < n_meth && !oom; ++mth) {
-        int adams = !strcmp(methods[mth], "adams");
-        for (int s = 0; s < (adams ? 1 : n_sol) && !oom; ++s)
+        /* only BDF has linear solvers to compare */
+        int no_ls = !strcmp(methods[mth], "adams") || !strcmp(methods[mth], "erk");
+        for (int s = 0; s < (no_ls ? 1 : n_sol) && !oom; ++s)
             for (int k = 0; k < n_rtol && !oom; ++k) {
                 conv_run run;
                 memset(&run, 0, sizeof run);
                 snprintf(run.method, sizeof run.method, "%.31s", methods[mth]);
-                snprintf(run.solver, sizeof run.solver, "%.31s", adams ? "none" : solvers[s]);
+                snprintf(run.solver, sizeof run.solver, "%.31s", no_ls ? "none" : solvers[s]);
                 run.rtol = rtols[k];
                 run.atol = a.atol_scale > 0 ? fmax(1e-300, a.atol_scale * rtols[k]) : NAN;
                 do_run(&a, &run, modes_key);
@@ -637,7 +640,7 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
 
 const cli_command cli_cmd_converge = {
     .name = "converge",
-    .synopsis = "CASE [--rtol A:B:N] [--methods bdf,adams] [--solvers dense,klu] [--modes LIST]",
+    .synopsis = "CASE [--rtol A:B:N] [--methods bdf,adams,erk] [--solvers dense,klu] [--modes LIST]",
     .summary = "tolerance/mode convergence: DIR/converge.csv, work_precision.png",
     .notes = "reference: the exact closed form for model.type = linear, otherwise BDF at\n"
              "rtol = smallest/100 (stated in the output).\n"
