@@ -196,7 +196,8 @@ static const key_def keys[] = {
     {"output", "dt_s", K_DOUBLE, F(dt_s), 0, POS(0, 1e6), NULL, "s",
      "history output interval"},
     {"output", "snapshots_s", K_LIST, F(snapshots_s), F(n_snapshots), RANGE(0, 1e6), NULL, "s",
-     "times of the beam-shape snapshots (comma-separated, paper Fig. 6)"},
+     "times of the beam-shape snapshots (comma-separated, paper Fig. 6; at most 64 "
+     "values); times after solver.t_end_s are dropped with a warning"},
     {"output", "shape_points", K_INT, F(shape_points), 0, RANGE(2, 100000), NULL, "-",
      "points along the beam in shapes.csv and snapshots.csv"},
 };
@@ -978,13 +979,18 @@ static int validate_ctx(parse_ctx *p, int modes_only)
                 "more than 2e7 output rows: raise output.dt_s or lower solver.t_end_s%s", "");
         return 2;
     }
-    for (int i = 0; i < c->n_snapshots; ++i)
-        if (c->snapshots_s[i] > c->t_end_s) {
-            snprintf(v, sizeof v, "%g", c->snapshots_s[i]);
-            set_err(err, file, line_of(p, "output", "snapshots_s"), "output.snapshots_s", v,
-                    "snapshot after solver.t_end_s%s", "");
-            return 2;
-        }
+    /* snapshot times after t_end are dropped by the run, with a warning (run.h); a list
+     * with none inside the run is a mistake */
+    if (c->n_snapshots && c->snapshots_s[0] > c->t_end_s) {
+        snprintf(v, sizeof v, "%g", c->snapshots_s[0]);
+        char te[32];
+        snprintf(te, sizeof te, "%g", c->t_end_s);
+        set_err(err, file, line_of(p, "output", "snapshots_s"), "output.snapshots_s", v,
+                "no snapshot within the run: every time is after solver.t_end_s = %s s "
+                "(allowed: at least one time in [0, %s] s; the later ones are dropped)", te,
+                te);
+        return 2;
+    }
     for (int i = 0; i < c->n_stations; ++i)
         if (c->stations_m[i] > c->length_m) {
             snprintf(v, sizeof v, "%g", c->stations_m[i]);

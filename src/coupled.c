@@ -96,6 +96,7 @@ typedef struct {
     int comoving;
     double E_static;
     const char *cols[BASE_COLS + 4];
+    char warning[400];          /* rigid cable at a base-velocity jump (bp_model.warning) */
 } cpl_impl;
 
 /* ------------------------------------------------------------------------------------ */
@@ -552,12 +553,52 @@ static int cpl_shape(bp_model *m, double t, const double *y, int nx, const doubl
     return 0;
 }
 
+/* The impulse (N s) the cable and the pivot node give the beam tip, (Jx, Jz), when the
+ * base velocity jumps by dfd at state y: (8) and (13) integrated across f'' = dfd delta,
+ * whose only impulsive input is A's kappa f'' (docs/coupled-model.md (18)). */
+static void stop_impulse(const cpl_impl *C, int mo, const double *y, double dfd, double *Jx,
+                         double *Jz)
+{
+    double dA = C->kappa * dfd;
+    if (C->cable == BP_CABLE_RIGID) {
+        double s = sin(y[mo]), c = cos(y[mo]);
+        double D = 1.0 + C->mp * (C->C * s * s + C->Cz * c * c);
+        double J = -C->mp * s * dA / D;                                   /* (8) */
+        *Jx = J * s;
+        *Jz = J * c;
+    } else {
+        *Jx = -C->m0 * dA / (1.0 + C->C * C->m0);                         /* (13) */
+        *Jz = 0.0;
+    }
+}
+
+/* The base stops at t_s: f' jumps by -f'(t_s-).  The generalised momenta of the truncated
+ * system are conserved (docs/coupled-model.md (18)): b_j' and e_k' take the tip impulse,
+ * the rod turns so that the mass keeps its velocity across the rod; positions (b, e, theta,
+ * the nodes) are continuous. */
 static int cpl_at_break(bp_model *m, int k, double t, double *y)
 {
-    (void)k; (void)t; (void)y;
+    (void)k;
     cpl_impl *C = m->impl;
-    if (!C->base.motion)
-        C->base.amplitude_m = 0.0; /* the base stops at t_s; every state is continuous */
+    if (C->base.motion)            /* a record or a move: f' is continuous, no impulse */
+        return 0;
+    double fd;
+    bp_base_eval(&C->base, t, NULL, &fd, NULL);
+    C->base.amplitude_m = 0.0;
+    int mo = m->layout.off[BP_BLK_MASS];
+    double Jx, Jz;
+    stop_impulse(C, mo, y, -fd, &Jx, &Jz);
+    if (Jx == 0.0 && Jz == 0.0)    /* spring cable, or no jump: nothing changes */
+        return 0;
+    for (int j = 0; j < C->n; ++j)
+        y[C->fb.off + 2 * j + 1] += C->tip_over_N[j] * Jx;               /* (3) */
+    for (int q = 0; q < C->na; ++q)
+        y[C->ab.off + 2 * q + 1] += C->phiA_over_N[q] * Jz;              /* (6) */
+    if (C->cable == BP_CABLE_RIGID) {                                     /* (7) */
+        double s = sin(y[mo]), c = cos(y[mo]);
+        double dwLd = -C->kappa * fd + C->C * Jx, dztd = C->Cz * Jz;
+        y[mo + 1] -= (c * dwLd - s * dztd) / C->lc;
+    }
     return 0;
 }
 
@@ -684,6 +725,25 @@ static int build_pattern(bp_model *m, cpl_impl *C)
                 }
         }
     return bp_jacpattern_finalize(&m->pattern);
+}
+
+/* The rigid link passes the tip acceleration, which holds every beam mode, straight into
+ * the tension: after a jump of the base velocity the cable force peaks grow with the mode
+ * count (docs/coupled-model.md (18)).  A jump below 1e-6 of the base's velocity scale
+ * a_b omega_b counts as a smooth stop. */
+static void rigid_stop_warning(bp_model *m, cpl_impl *C, double ts)
+{
+    double fd;
+    bp_base_eval(&C->base, ts, NULL, &fd, NULL);
+    if (!(fabs(fd) > 1e-6 * C->base.amplitude_m * C->base.omega_b_rad_s))
+        return;
+    snprintf(C->warning, sizeof C->warning,
+             "the base velocity jumps by %.4g m/s at its stop (base.duration_s = %g s): with "
+             "cable.model = rigid the force peaks after it (dTc_pivot_N, Q_N, dQ_N, "
+             "dQ_xxL_N%s) depend on model.flex_modes (%d here) and do not converge; "
+             "cable.model = spring or a stop without a velocity jump gives converged forces "
+             "(docs/coupled-model.md)", -fd, ts, C->na ? ", Tb_tip_N" : "", C->n);
+    m->warning = C->warning;
 }
 
 static int fail(bp_model *m, int rc)
@@ -941,6 +1001,8 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     m->exact_state = NULL;
     if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks))
         return fail(m, -1);
+    if (!m->motion && C->cable == BP_CABLE_RIGID && c->duration_s < c->t_end_s)
+        rigid_stop_warning(m, C, c->duration_s);
     *out = m;
     return 0;
 }

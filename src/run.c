@@ -17,6 +17,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bpsim/base.h"
 #include "bpsim/bpsim.h"
 
 static double now_s(void)
@@ -37,11 +38,22 @@ static int cmp_event(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* How many snapshot times lie within the run (the list ascends strictly; the later ones
+ * are dropped, and reported by add_warnings). */
+static int snapshots_in_run(const bp_case *c)
+{
+    int n = 0;
+    while (n < c->n_snapshots && c->snapshots_s[n] <= c->t_end_s)
+        ++n;
+    return n;
+}
+
 static event *build_events(const bp_case *c, long *n_out)
 {
     long n = (long)floor(c->t_end_s / c->dt_s + 1e-9) + 1;
     int add_end = fabs((n - 1) * c->dt_s - c->t_end_s) > 1e-9 * c->t_end_s;
-    long total = n + add_end + c->n_snapshots;
+    int n_snap = snapshots_in_run(c);
+    long total = n + add_end + n_snap;
     event *ev = calloc((size_t)total, sizeof *ev);
     if (!ev)
         return NULL;
@@ -50,7 +62,7 @@ static event *build_events(const bp_case *c, long *n_out)
         ev[k++] = (event){.t = i * c->dt_s, .is_output = 1};
     if (add_end)
         ev[k++] = (event){.t = c->t_end_s, .is_output = 1};
-    for (int i = 0; i < c->n_snapshots; ++i)
+    for (int i = 0; i < n_snap; ++i)
         ev[k++] = (event){.t = c->snapshots_s[i], .snapshot = i + 1};
     qsort(ev, (size_t)k, sizeof *ev, cmp_event);
     /* merge events at the same time (within round-off of the grid) */
@@ -69,13 +81,13 @@ static event *build_events(const bp_case *c, long *n_out)
 
 static int snapshot_columns(const bp_case *c, bp_table *t)
 {
-    int nc = 1 + c->n_snapshots;
+    int nc = 1 + snapshots_in_run(c);
     char **names = calloc((size_t)nc, sizeof(char *));
     if (!names)
         return -1;
     char buf[64];
     names[0] = strdup("x_m");
-    for (int i = 0; i < c->n_snapshots; ++i) {
+    for (int i = 0; i + 1 < nc; ++i) {
         snprintf(buf, sizeof buf, "w_m_at_%gs", c->snapshots_s[i]);
         names[i + 1] = strdup(buf);
     }
@@ -207,10 +219,38 @@ int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t er
     return bp_run_reuse(c, m, NULL, r, err, errlen);
 }
 
+static void add_warning(bp_run_result *r, const char *text)
+{
+    if (r->n_warnings < BP_RUN_MAX_WARNINGS)
+        snprintf(r->warnings[r->n_warnings++], sizeof r->warnings[0], "%s", text);
+}
+
+/* The snapshot times after t_end (named, as many as fit) and the model's caveat. */
+static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
+{
+    int in = snapshots_in_run(c);
+    if (in < c->n_snapshots) {
+        char buf[sizeof r->warnings[0]];
+        size_t o = (size_t)snprintf(buf, sizeof buf, "output.snapshots_s: %d time%s after "
+                                    "solver.t_end_s = %g s dropped (",
+                                    c->n_snapshots - in, c->n_snapshots - in > 1 ? "s" : "",
+                                    c->t_end_s);
+        for (int i = in; i < c->n_snapshots && o + 40 < sizeof buf; ++i)
+            o += (size_t)snprintf(buf + o, sizeof buf - o, "%s%g", i > in ? ", " : "",
+                                  c->snapshots_s[i]);
+        snprintf(buf + o, sizeof buf - o, "%s s)",
+                 o + 40 >= sizeof buf ? ", ..." : "");
+        add_warning(r, buf);
+    }
+    if (m->warning)
+        add_warning(r, m->warning);
+}
+
 int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_result *r,
                  char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
+    add_warnings(c, m, r);
     double t_start = now_s();
     int n = m->layout.n, rc = 0;
     long n_ev = 0;
@@ -479,6 +519,26 @@ static void motion_json(cJSON *root, const bp_model *m, const bp_run_result *r, 
     }
 }
 
+/* A base stop within the run (models driven by the base): when, and the jumps of the
+ * base velocity and position there, f(t_s+) - f(t_s-). */
+static void add_base_stop(cJSON *root, const bp_case *c, const bp_model *m)
+{
+    if (m->motion)      /* a record or a move: f' is continuous, no stop */
+        return;
+    int driven = c->type == BP_MODEL_LINEAR || c->type == BP_MODEL_DELAYED ||
+                 c->type == BP_MODEL_COUPLED;
+    if (!driven || !(c->duration_s < c->t_end_s) || !isfinite(c->amplitude_m))
+        return;
+    bp_base b = {.amplitude_m = c->amplitude_m, .omega_b_rad_s = 2.0 * M_PI * c->frequency_hz,
+                 .decay_1_s = c->decay_1_s, .duration_s = INFINITY};
+    double f, fd;
+    bp_base_eval(&b, c->duration_s, &f, &fd, NULL);
+    cJSON *o = cJSON_AddObjectToObject(root, "base_stop");
+    cJSON_AddNumberToObject(o, "t_s", c->duration_s);
+    cJSON_AddNumberToObject(o, "velocity_jump_m_s", -fd + 0.0);
+    cJSON_AddNumberToObject(o, "position_jump_m", -f + 0.0);
+}
+
 static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_result *r)
 {
     cJSON *root = cJSON_CreateObject();
@@ -542,6 +602,12 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
     cJSON_AddNumberToObject(s, "nonlin_conv_fails", (double)r->stats.nonlin_conv_fails);
     cJSON_AddNumberToObject(s, "err_test_fails", (double)r->stats.err_test_fails);
     cJSON_AddNumberToObject(s, "reinits", (double)r->stats.reinits);
+    add_base_stop(root, c, m);
+    if (r->n_warnings) {
+        cJSON *w = cJSON_AddArrayToObject(root, "warnings");
+        for (int i = 0; i < r->n_warnings; ++i)
+            cJSON_AddItemToArray(w, cJSON_CreateString(r->warnings[i]));
+    }
     cJSON_AddNumberToObject(root, "wall_time_s", r->wall_s);
     return root;
 }

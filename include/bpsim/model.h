@@ -41,6 +41,9 @@ struct bp_model {
     bp_motion *motion;         /* base.motion = record | move (owned), NULL: sine     */
     const bp_flexmodes *flex;  /* flexural eigenset, when the model has one          */
     const double *block_omega_rad_s[BP_BLK_COUNT]; /* frequencies of each modal block  */
+    const char *warning;       /* a caveat about this case's results (NULL: none), e.g.
+                                * the coupled rigid cable at a base-velocity jump; the
+                                * run reports it (run.h)                              */
     /* one history row at (t, y) */
     int (*output)(bp_model *m, double t, const double *y, double *row);
     /* lateral beam displacement w(x, t) (m) at nx points, and the pendulum mass yp (m) */

@@ -11,6 +11,8 @@
 #include "bpsim/solver.h"
 #include "bpsim/table.h"
 
+#define BP_RUN_MAX_WARNINGS 4
+
 typedef struct {
     bp_table history;      /* model columns at every output.dt_s                    */
     bp_table snapshots;    /* x_m, then w(x) at each output.snapshots_s             */
@@ -18,10 +20,15 @@ typedef struct {
     double wall_s;
     int exact;             /* 1: evaluated by the closed form, no CVODE             */
     bp_method method;      /* the method that ran (auto resolved to erk or bdf)     */
+    int n_warnings;        /* caveats about this run (dropped snapshots, the model's) */
+    char warnings[BP_RUN_MAX_WARNINGS][512];
 } bp_run_result;
 
-/* Run the model.  Returns 0, 3 on a solver failure (err: CVODE flag, time reached, hint),
- * or -1 on no memory. */
+/* Run the model.  Snapshot times after solver.t_end_s are not taken (bp_case_validate
+ * refuses a list with none inside the run); that, and the model's own caveat
+ * (bp_model.warning), are reported in r->warnings, each once, for the caller to print;
+ * bp_run_write puts them in summary.json.  Returns 0, 3 on a solver failure (err: CVODE
+ * flag, time reached, hint), or -1 on no memory. */
 int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen);
 /* The same, taking the CVODE solver from slot and leaving it there for the next run when
  * this one succeeded (bp_solver_acquire: recycled when the ODE's size, method, linear

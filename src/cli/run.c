@@ -48,6 +48,8 @@ static int run_main(const cli_command *cmd, int npos, char **pos, void *args)
         bp_model_free(m);
         return rc == 2 ? CLI_EXIT_BADINPUT : rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_SOLVER;
     }
+    for (int i = 0; i < r.n_warnings; ++i)
+        fprintf(stderr, "bpsim run: %s: warning: %s\n", c.path, r.warnings[i]);
     if (bp_run_write(&c, m, &r, dir, err, sizeof err)) {
         fprintf(stderr, "bpsim run: %s\nbpsim run: no output written\n", err);
         rc = CLI_EXIT_IO;

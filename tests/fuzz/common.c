@@ -184,8 +184,9 @@ BP_FUZZ_FN void bp_fuzz_check_case(const bp_case *c, int modes_only)
     bp_fuzz_need(c->max_steps >= 1, "max_steps", (double)c->max_steps);
     bp_fuzz_need(c->max_step_s >= 0 && isfinite(c->max_step_s), "max_step_s", c->max_step_s);
     bp_fuzz_need(c->duration_s > 0, "duration_s", c->duration_s);
+    /* times after t_end are dropped by the run; at least the first lies within it */
     for (int i = 0; i < c->n_snapshots; ++i)
-        bp_fuzz_need(c->snapshots_s[i] >= 0 && c->snapshots_s[i] <= c->t_end_s &&
+        bp_fuzz_need(c->snapshots_s[i] >= 0 && (i > 0 || c->snapshots_s[i] <= c->t_end_s) &&
                          (i == 0 || c->snapshots_s[i] > c->snapshots_s[i - 1]),
                      "snapshots_s[i]", c->snapshots_s[i]);
     if (c->type == BP_MODEL_LINEAR) {
