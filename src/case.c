@@ -14,6 +14,7 @@
  * given to the handler in place of an empty one), so that sections, duplicate keys and
  * every error keep their meaning and their line numbers. */
 #include "bpsim/case.h"
+#include "bpsim/gravmodes.h"
 
 #include "bpsim/motion.h"
 #include "bpsim/record.h"
@@ -54,6 +55,7 @@ static const char *const motion_names[] = {"sine", "record", "move", NULL};
 static const char *const recfmt_names[] = {"auto", "csv", "at2", NULL};
 static const char *const quantity_names[] = {"acceleration", "velocity", "displacement", NULL};
 static const char *const baseline_names[] = {"none", "linear", "quadratic", NULL};
+static const char *const gravity_names[] = {"none", "hanging", "standing", NULL};
 
 #define F(x) offsetof(bp_case, x)
 #define POS(lo, hi) lo, hi, 1, 0, 0
@@ -71,6 +73,10 @@ static const key_def keys[] = {
      "mass ratio mb lb/mp; with the physical set given it sets pendulum.mass_kg"},
     {"beam", "damping_ratio", K_DOUBLE, F(damping_ratio), 0, 0, 1, 0, 1, 0, NULL, "-",
      "modal damping ratio of every flexural mode (relative to the base)"},
+    {"beam", "gravity", K_ENUM, F(gravity), 0, RANGE(0, 2), gravity_names, "-",
+     "the beam's own weight (docs/gravity.md): hanging from the moving support (tension "
+     "mp g + mb g (lb - x)), standing on it (the same as compression; refused when it "
+     "buckles), none (the paper's weightless beam, closed-form modes)"},
     {"pendulum", "mass_kg", K_DOUBLE, F(mass_kg), 0, POS(0, 1e9), NULL, "kg",
      "pendulum mass mp"},
     {"pendulum", "length_m", K_DOUBLE, F(cable_length_m), 0, POS(0, 1e4), NULL, "m",
@@ -261,6 +267,7 @@ void bp_case_defaults(bp_case *c)
     c->move_distance_m = c->move_max_speed_m_s = c->move_max_accel_m_s2 = NAN;
     c->type = BP_MODEL_LINEAR;
     c->flex_modes = 10;
+    c->gravity = BP_GRAVITY_HANGING;   /* docs/gravity.md §1 */
     c->swing_amplitude_rad = 1.0;
     c->method = BP_METHOD_BDF;
     c->linear_solver = BP_LS_AUTO;
@@ -684,6 +691,44 @@ double bp_case_mu_r(const bp_case *c)
     return c->enabled ? c->mass_per_length_kg_m * c->length_m / c->mass_kg : INFINITY;
 }
 
+void bp_case_flex_params(const bp_case *c, int pendulum, int tip_weight, bp_flex_params *fp)
+{
+    int with_p = pendulum && c->enabled;
+    if (c->nondimensional) {
+        bp_flex_params_nd_gravity(c->kappa_o, with_p ? c->mu_r : INFINITY, 1.0, c->gravity, fp);
+        return;
+    }
+    *fp = (bp_flex_params){.EI_Nm2 = c->EI_Nm2, .length_m = c->length_m,
+                           .mass_per_length_kg_m = c->mass_per_length_kg_m,
+                           .mass_kg = with_p || tip_weight ? c->mass_kg : 0.0,
+                           .cable_length_m = c->cable_length_m, .g_m_s2 = c->g_m_s2,
+                           .pendulum = with_p, .gravity = c->gravity,
+                           .tip_weight = !with_p && tip_weight && c->enabled};
+}
+
+double bp_case_gamma(const bp_case *c)
+{
+    bp_flex_params fp;
+    if (!c->nondimensional && !isfinite(c->EI_Nm2))
+        return NAN;
+    bp_case_flex_params(c, 1, 0, &fp);
+    return fp.mass_per_length_kg_m * fp.g_m_s2 * pow(fp.length_m, 3.0) / fp.EI_Nm2;
+}
+
+double bp_case_tip_load(const bp_case *c)
+{
+    bp_flex_params fp;
+    if (!c->nondimensional && !isfinite(c->EI_Nm2))
+        return NAN;
+    bp_case_flex_params(c, 1, 0, &fp);
+    return fp.pendulum ? fp.mass_kg * fp.g_m_s2 * fp.length_m * fp.length_m / fp.EI_Nm2 : 0.0;
+}
+
+const char *bp_gravity_name(int gravity)
+{
+    return gravity >= 0 && gravity <= BP_GRAVITY_STANDING ? gravity_names[gravity] : "?";
+}
+
 static int line_of(const parse_ctx *p, const char *section, const char *key)
 {
     int idx;
@@ -815,6 +860,33 @@ static int validate_motion(parse_ctx *p)
     return c->motion == BP_BASE_RECORD ? validate_record(p) : validate_move(p);
 }
 
+/* A standing beam that buckles under its own weight and the pendulum's is refused
+ * (docs/gravity.md §4): the message names gamma, the tip load and the critical EI. */
+static int check_buckling(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    if (c->gravity != BP_GRAVITY_STANDING)
+        return 0;
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);
+    double EIc = 0.0;
+    if (bp_gravmodes_critical_EI(&fp, &EIc))
+        return 0;                    /* parameters out of range: the model reports them */
+    if (fp.EI_Nm2 > EIc * (1.0 + 1e-9))
+        return 0;
+    const double L = fp.length_m, g = fp.g_m_s2;
+    double gam = fp.mass_per_length_kg_m * g * L * L * L / fp.EI_Nm2;
+    double tip = fp.pendulum ? fp.mass_kg * g * L * L / fp.EI_Nm2 : 0.0;
+    set_err(p->err, p->file, line_of(p, "beam", "gravity"), "beam.gravity", "standing",
+            "the standing beam buckles under its own weight%s (gamma = mb g lb^3/EbIb = %.6g, "
+            "tip load mp g lb^2/EbIb = %.6g): EbIb = %.6g %s must exceed the critical "
+            "%.6g %s (allowed: hanging, none, or a stiffer beam)",
+            fp.pendulum ? " and the pendulum's" : "", gam, tip, c->nondimensional ?
+            fp.EI_Nm2 : c->EI_Nm2, c->nondimensional ? "mb omega_o^2 lb^4" : "N m^2",
+            EIc, c->nondimensional ? "mb omega_o^2 lb^4" : "N m^2");
+    return 2;
+}
+
 static int validate_ctx(parse_ctx *p, int modes_only)
 {
     bp_case *c = p->c;
@@ -839,7 +911,7 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         }
         c->nondimensional = 1;
         if (!c->enabled) c->mu_r = INFINITY;
-        return 0;
+        return check_buckling(p);
     }
     c->nondimensional = 0;
     struct { const char *s, *k; double val; } req[] = {
@@ -899,6 +971,8 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
         return 2;
     }
+    if (first_req == 0 && check_buckling(p))
+        return 2;
     if (modes_only)
         return 0;
     if (c->motion != BP_BASE_SINE) {

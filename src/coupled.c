@@ -802,11 +802,10 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     C->zeta_a = c->axial_damping_ratio;
     C->mb = c->mass_per_length_kg_m;
     C->lb = c->length_m;
-    /* lone-cantilever modes (pendulum = 0) */
-    bp_flex_params fp = {.EI_Nm2 = c->EI_Nm2, .length_m = c->length_m,
-                         .mass_per_length_kg_m = c->mass_per_length_kg_m,
-                         .mass_kg = c->mass_kg, .cable_length_m = c->cable_length_m,
-                         .g_m_s2 = c->g_m_s2, .pendulum = 0};
+    /* lone-cantilever modes (pendulum = 0); with gravity they carry the static tension,
+     * the pendulum's weight included (docs/gravity.md §5) */
+    bp_flex_params fp;
+    bp_case_flex_params(c, 0, 1, &fp);
     if (bp_modecache_flex(cache, &fp, C->n, &C->modes)) {
         snprintf(err, errlen, "could not compute %d cantilever modes for this case", C->n);
         return fail(m, 2);

@@ -315,8 +315,8 @@ static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
     D->lc = c->cable_length_m;
     D->delay_s = c->delay_s;
     D->EA_c = c->EA_N;
-    bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m, c->mass_kg,
-                         c->cable_length_m, c->g_m_s2, 1};
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);
     bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
                           c->mass_kg, c->paper_projection};
     if (bp_modecache_flex(mc, &fp, nf, &D->flex) || bp_modecache_cable(mc, &cp, nc, &D->cable)) {

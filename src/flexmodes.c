@@ -21,6 +21,7 @@
  * well conditioned when w~ -> 1.
  */
 #include "bpsim/flexmodes.h"
+#include "bpsim/gravmodes.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -158,6 +159,8 @@ static double raw_psi(double b, double sig, double oms, double x, int k)
 
 double bp_flexmodes_psi(const bp_flexmodes *m, int j, double x_m, int k)
 {
+    if (m->leg)
+        return bp_gravmodes_psi(m, j, x_m, k);
     double b = m->kappa[j] / m->p.length_m;
     return m->scale[j] * raw_psi(b, m->sigma[j], m->one_m_sigma[j], x_m, k);
 }
@@ -210,8 +213,22 @@ void bp_flexmodes_free(bp_flexmodes *m)
     }
     free(m->w_tilde); free(m->omega_rad_s); free(m->kappa); free(m->sigma);
     free(m->one_m_sigma); free(m->scale); free(m->psi_tip); free(m->Y_m);
-    free(m->Njj_kg); free(m->Nbj_kg); free(m->Nbj_paper_kg);
+    free(m->Njj_kg); free(m->Nbj_kg); free(m->Nbj_paper_kg); free(m->leg);
     free(m);
+}
+
+bp_flexmodes *bp_flexmodes_alloc(int n)
+{
+    bp_flexmodes *m = n >= 1 ? calloc(1, sizeof *m) : NULL;
+    if (m && alloc_modes(m, n)) {
+        bp_flexmodes_free(m);
+        return NULL;
+    }
+    if (m) {
+        m->n = n;
+        m->refs = 1;
+    }
+    return m;
 }
 
 int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out)
@@ -221,15 +238,16 @@ int bp_flexmodes_create(const bp_flex_params *p, int n, bp_flexmodes **out)
         !(p->mass_per_length_kg_m > 0) || !(p->cable_length_m > 0) || !(p->g_m_s2 > 0) ||
         (p->pendulum && !(p->mass_kg > 0)))
         return -1;
-    bp_flexmodes *m = calloc(1, sizeof *m);
-    if (!m || alloc_modes(m, n)) {
-        bp_flexmodes_free(m);
+    if (p->gravity != BP_GRAVITY_NONE)                /* docs/gravity.md §3 */
+        return bp_gravmodes_create(p, n, 0, out);
+    bp_flexmodes *m = bp_flexmodes_alloc(n);
+    if (!m)
         return -1;
-    }
-    m->n = n;
     m->p = *p;
     const double L = p->length_m, mb = p->mass_per_length_kg_m, EI = p->EI_Nm2;
     const double mp = p->pendulum ? p->mass_kg : 0.0;
+    m->gamma = mb * p->g_m_s2 * L * L * L / EI;
+    m->tip_load = mp * p->g_m_s2 * L * L / EI;
     m->omega_o_rad_s = sqrt(p->g_m_s2 / p->cable_length_m);
     m->kappa_o = L * pow(mb * m->omega_o_rad_s * m->omega_o_rad_s / EI, 0.25);
     m->mu_r = p->pendulum ? mb * L / mp : INFINITY;
@@ -301,6 +319,19 @@ int bp_flex_params_nd(double kappa_o, double mu_r, bp_flex_params *p)
                           .mass_per_length_kg_m = 1.0, .mass_kg = 1.0 / mu_r,
                           .cable_length_m = 1.0, .g_m_s2 = 1.0, .pendulum = isfinite(mu_r)};
     return (kappa_o > 0 && mu_r > 0) ? 0 : -1;
+}
+
+int bp_flex_params_nd_gravity(double kappa_o, double mu_r, double lc_over_lb, int gravity,
+                              bp_flex_params *p)
+{
+    int rc = bp_flex_params_nd(kappa_o, mu_r, p);
+    if (!(lc_over_lb > 0) || !isfinite(lc_over_lb) || gravity < BP_GRAVITY_NONE ||
+        gravity > BP_GRAVITY_STANDING)
+        rc = -1;
+    /* omega_o^2 = g/lc = 1 with lc = lc_over_lb (lb = 1) */
+    p->cable_length_m = p->g_m_s2 = lc_over_lb;
+    p->gravity = gravity;
+    return rc;
 }
 
 int bp_flexmodes_create_nd(double kappa_o, double mu_r, int n, bp_flexmodes **out)

@@ -260,10 +260,8 @@ static int linear_create(const bp_model_ctx *ctx, bp_model **out)
     m->impl = L;
     m->name = "linear";
     m->destroy = linear_destroy;
-    bp_flex_params fp = {.EI_Nm2 = c->EI_Nm2, .length_m = c->length_m,
-                         .mass_per_length_kg_m = c->mass_per_length_kg_m,
-                         .mass_kg = c->mass_kg, .cable_length_m = c->cable_length_m,
-                         .g_m_s2 = c->g_m_s2, .pendulum = c->enabled};
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);
     int n = c->flex_modes;
     if (bp_modecache_flex(mc, &fp, n, &L->modes)) {
         snprintf(err, errlen, "could not compute %d beam-pendulum modes for this case", n);

@@ -13,7 +13,7 @@
 enum { MC_FLEX, MC_CABLE, MC_AXIAL };
 
 /* Tripwires: a new field in a parameter struct must be added to its key below. */
-_Static_assert(sizeof(bp_flex_params) == 7 * sizeof(double),
+_Static_assert(sizeof(bp_flex_params) == 6 * sizeof(double) + 4 * sizeof(int),
                "bp_flex_params changed: update flex_key");
 _Static_assert(sizeof(bp_cable_params) == 6 * sizeof(double),
                "bp_cable_params changed: update the cable key");
@@ -151,6 +151,8 @@ static void flex_key(mc_key *k, const bp_flex_params *p, int n)
     KEY_D(k, p->cable_length_m);
     KEY_D(k, p->g_m_s2);
     KEY_I(k, p->pendulum);
+    KEY_I(k, p->gravity);
+    KEY_I(k, p->tip_weight);
     KEY_I(k, n);
 }
 

@@ -59,10 +59,8 @@ done:
 
 static int flex_set(const bp_case *c, int nm, bp_flexmodes **m)
 {
-    if (c->nondimensional)
-        return bp_flexmodes_create_nd(c->kappa_o, c->enabled ? c->mu_r : INFINITY, nm, m);
-    bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m, c->mass_kg,
-                         c->cable_length_m, c->g_m_s2, c->enabled};
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);      /* beam.gravity included (docs/gravity.md) */
     return bp_flexmodes_create(&fp, nm, m);
 }
 

@@ -554,6 +554,10 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
         cJSON_AddNumberToObject(d, "mu_r", bp_case_mu_r(c));
     else
         cJSON_AddStringToObject(d, "mu_r", "inf (no pendulum)");
+    if (isfinite(bp_case_gamma(c))) {          /* docs/gravity.md §1 */
+        cJSON_AddNumberToObject(d, "gamma", bp_case_gamma(c));
+        cJSON_AddNumberToObject(d, "tip_load", bp_case_tip_load(c));
+    }
     if (m->flex) {
         cJSON *arr = cJSON_AddArrayToObject(root, "flex_modes");
         for (int j = 0; j < m->flex->n; ++j) {

@@ -128,19 +128,13 @@ void bp_sweep_cache_free(bp_sweep_cache *k)
 static bp_flexmodes *cached_modes(bp_sweep_cache *k, const bp_case *c)
 {
     bp_flexmodes *fm = NULL;
-    if (c->nondimensional) {
-        if (bp_modecache_flex_nd(k ? k->mc : NULL, c->kappa_o, c->enabled ? c->mu_r : INFINITY,
-                                 N_MODE_COLS, &fm))
-            return NULL;
-        return fm;
-    }
-    if (!isfinite(c->EI_Nm2) || !isfinite(c->length_m) || !isfinite(c->mass_per_length_kg_m) ||
-        !isfinite(c->cable_length_m))
+    if (!c->nondimensional &&
+        (!isfinite(c->EI_Nm2) || !isfinite(c->length_m) ||
+         !isfinite(c->mass_per_length_kg_m) || !isfinite(c->cable_length_m)))
         return NULL;
     bp_modecache *mc = k ? k->mc : NULL;
-    bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m,
-                         c->enabled ? c->mass_kg : 0.0, c->cable_length_m, c->g_m_s2,
-                         c->enabled};
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);
     if (bp_modecache_flex(mc, &fp, N_MODE_COLS, &fm))
         return NULL;
     return fm;

@@ -76,10 +76,25 @@ expect 2 "\-\-set: beam.EJ = 3: unknown key" "bad --set key" -- "$BPSIM" run "$g
 expect 2 "\-\-set: beam.EI_Nm2 = abc: not a finite number" "bad --set value" -- "$BPSIM" run "$good" --set beam.EI_Nm2=abc -o "$tmp/o"
 expect 2 "unknown option" "unknown option" -- "$BPSIM" run "$good" --frobnicate
 expect 2 "unknown command" "unknown command" -- "$BPSIM" frobnicate
-printf '[beam]\nkappa_o = 1.98\nmu_r = 50\n[base]\namplitude_m = 0.01\nfrequency_hz = 0.4\n' > "$tmp/nd.ini"
+printf '[beam]\ngravity = none\nkappa_o = 1.98\nmu_r = 50\n[base]\namplitude_m = 0.01\nfrequency_hz = 0.4\n' > "$tmp/nd.ini"
 expect 2 "only accepted by .bpsim modes." "nondimensional form refused by run" -- "$BPSIM" run "$tmp/nd.ini" -o "$tmp/o"
 expect 0 "" "nondimensional form accepted by modes" -- "$BPSIM" modes "$tmp/nd.ini" --modes 2
 grep -q "0.808056" "$tmp/out" && ok "nondimensional modes give w1 = 0.8081" || bad "nd modes output"
+# the beam's own weight (docs/gravity.md): a case file defaults to hanging, which moves w1
+sed '/^gravity = none$/d' "$tmp/nd.ini" > "$tmp/nd-hanging.ini"
+expect 0 "" "a case without beam.gravity is accepted" -- "$BPSIM" modes "$tmp/nd-hanging.ini" --modes 2
+grep -q "gravity = hanging: gamma = mb g lb^3/EbIb = 15.3695" "$tmp/out" && ok "... as hanging, gamma = kappa_o^4 printed" || bad "no hanging gamma line"
+grep -q "0.808056" "$tmp/out" && bad "hanging modes equal the weightless ones" || ok "hanging modes differ from the weightless ones"
+expect 2 "beam.gravity = standing: the standing beam buckles under its own weight and the pendulum's .gamma = mb g lb^3/EbIb = 14.9543, tip load mp g lb^2/EbIb = 0.299085.: EbIb = 57.4 N m^2 must exceed the critical 116.117 N m^2" \
+  "the standing paper beam is refused with gamma, tip load and the critical EI" -- "$BPSIM" run "$good" --set beam.gravity=standing -o "$tmp/o"
+expect 2 "belong to the --kappa-o sweep" "--gravity without --kappa-o refused" -- "$BPSIM" modes "$good" --gravity hanging
+expect 2 "expected none, hanging or standing" "--gravity with a bad name refused" -- "$BPSIM" modes --kappa-o 1:2:3 --mu-r 50 --gravity up
+"$BPSIM" modes --kappa-o 0.5:4:7 --mu-r 50 -o "$tmp/f3a" >/dev/null 2>&1
+"$BPSIM" modes --kappa-o 0.5:4:7 --mu-r 50 --gravity none --lc-over-lb 1 -o "$tmp/f3b" >/dev/null 2>&1
+cmp -s "$tmp/f3a/modes_sweep.csv" "$tmp/f3b/modes_sweep.csv" && ok "--kappa-o sweep: --gravity defaults to none" ||
+  bad "--kappa-o sweep without --gravity differs from --gravity none"
+expect 2 "buckles under its own weight and the pendulum's at kappa_o = 1.8125 (gamma = 10.7923" "standing --kappa-o sweep stops where the beam buckles" -- \
+  "$BPSIM" modes --kappa-o 0.5:4:9 --mu-r 50 --gravity standing -o "$tmp/f3c"
 [ -e "$tmp/o" ] && bad "a refused case left output behind" || ok "refused cases wrote nothing"
 
 # --set overrides a file value

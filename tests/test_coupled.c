@@ -10,6 +10,7 @@
  *    plus the mass, so the agreement is limited by modal truncation: the bound is 3x the
  *    linear model's own truncation error (10 vs 40 modes) plus the nonlinear O(theta^2)
  *    part; and the difference must shrink when modes are added (truncation, not a bug).
+ *    Run weightless and hanging (beam.gravity; docs/gravity.md §5).
  * 3. Base stopped at t_s (at f = 0, so only f' jumps), no damping: total energy is conserved
  *    after t_s to a bound tied to rtol: <= 2000 rtol of the dynamic energy (BDF dissipates
  *    a little in each of its ~6e4 steps; measured 30-800 rtol, Adams ~30 rtol) and >= 30x
@@ -241,9 +242,14 @@ static int run_linear(bp_case c, int modes, bp_run_result *r)
     return rc;
 }
 
-static void test_small_amplitude(void)
+/* gravity = hanging as well: the coupled model's lone-beam modes carry the static tension
+ * with the pendulum's weight, the cable's lateral force enters whole (docs/gravity.md §5);
+ * counting the weight twice or missing it would move the result by tens of percent. */
+static void test_small_amplitude(int gravity)
 {
+    printf("  (beam.gravity = %s)\n", bp_gravity_name(gravity));
     bp_case base = paper_case(1e-4, BP_CABLE_RIGID);
+    base.gravity = gravity;
     base.t_end_s = 10.0;
     base.rtol = 1e-9;
     bp_run_result l10, l20, l40;
@@ -956,7 +962,8 @@ int main(void)
     bp_check_begin("coupled");
     test_jacobian();
     test_interface();
-    test_small_amplitude();
+    test_small_amplitude(BP_GRAVITY_NONE);
+    test_small_amplitude(BP_GRAVITY_HANGING);
     test_energy();
     test_large_swing();
     test_slack();

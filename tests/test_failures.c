@@ -372,8 +372,8 @@ static void test_degenerate_runs(void)
     CHECK(what, rc == 0 && diff <= 1e-6 * peak);
 
     /* the base driven exactly at the first flexural resonance, undamped, no decay */
-    bp_flex_params fp = {c.EI_Nm2, c.length_m, c.mass_per_length_kg_m, c.mass_kg,
-                         c.cable_length_m, c.g_m_s2, c.enabled};
+    bp_flex_params fp;
+    bp_case_flex_params(&c, 1, 0, &fp);
     bp_flexmodes *m;
     if (bp_flexmodes_create(&fp, c.flex_modes, &m)) {
         CHECK("eigenset of the base case", 0);

@@ -150,22 +150,22 @@ st=$?
   echo "       (now: exit $rc, NaN in $(head -1 "$tmp/cmu/history.csv" | cut -d, -f4))"
 fixed B "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
 
-echo "# degenerate cases are computed without NaN"
+echo "# degenerate cases are computed without NaN (the weightless closed form's: beam.gravity = none)"
 for kv in "1.875104068711961|coalescence point (cantilever root 1)" \
           "4.694091132974175|coalescence point (cantilever root 2)" \
           "3.926602312047919|a mode at w~ = 1 (clamped-pinned root)"; do
   k=${kv%%|*}; w=${kv#*|}
-  if run_expect 0 "" -- "$BPSIM" modes "$good" --set beam.kappa_o=$k --modes 4 &&
+  if run_expect 0 "" -- "$BPSIM" modes "$good" --set beam.gravity=none --set beam.kappa_o=$k --modes 4 &&
      ! grep -qi 'nan\|inf' "$tmp/out"; then ok "modes at kappa_o = $k, $w: finite"
   else bad "modes at kappa_o = $k: exit $rc $(head -c 300 "$tmp/err")"; fi
   for m in bdf exact; do
-    if run_expect 0 "" -- "$BPSIM" run "$good" --set beam.kappa_o=$k --set solver.method=$m \
+    if run_expect 0 "" -- "$BPSIM" run "$good" --set beam.gravity=none --set beam.kappa_o=$k --set solver.method=$m \
          -o "$tmp/deg" && ! grep -qi 'nan\|inf' "$tmp/deg/history.csv"; then
       ok "run ($m) at kappa_o = $k: finite"
     else bad "run ($m) at kappa_o = $k: exit $rc $(head -c 300 "$tmp/err")"; fi
   done
 done
-"$BPSIM" modes "$good" --set beam.kappa_o=3.926602312047919 --modes 3 > "$tmp/m.txt" 2>&1
+"$BPSIM" modes "$good" --set beam.gravity=none --set beam.kappa_o=3.926602312047919 --modes 3 > "$tmp/m.txt" 2>&1
 awk 'NR > 2 && $3 == "1.000000" { f = 1 } END { exit !f }' "$tmp/m.txt" &&
   ok "kappa_o = 3.926602312047919: w~ = 1.000000 is a mode" || bad "no w~ = 1 mode: $(cat "$tmp/m.txt")"
 # the base stops exactly on an output time, written as users write it (0.3 s = 3 x 0.1 s)

@@ -43,7 +43,7 @@ static const double K_CANT[4] = { 1.875104068711961, 4.694091132974175, 7.854757
 /* The paper's example (docs/models.md §1). */
 static fe_beam_params paper_params(int n_elem)
 {
-    fe_beam_params p = { 57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, n_elem };
+    fe_beam_params p = { 57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, n_elem, 0 };
     return p;
 }
 static const double AB = 0.01, WB = 2.0 * 3.14159265358979323846 * 0.4, ZB = 0.3;
@@ -102,7 +102,7 @@ static void test_cantilever(void)
     double err_prev = 0.0, ratio[4] = { 0 };
     int nr = 0;
     for (int ne = 1; ne <= 16; ne *= 2) {
-        fe_beam_params p = { EI, lb, mb, 0, 0, 0, 0, ne };
+        fe_beam_params p = { EI, lb, mb, 0, 0, 0, 0, ne, 0 };
         fe_beam *fe = NULL;
         double w[2];
         require("fe_beam_create", fe_beam_create(&p, &fe));
@@ -124,7 +124,7 @@ static void test_cantilever(void)
     check("cantilever mode 1: h^4 rate, |ratio(4->8) - 16|", fabs(ratio[2] - 16.0), 0.3);
     check("cantilever mode 1: h^4 rate, |ratio(8->16) - 16|", fabs(ratio[3] - 16.0), 0.3);
 
-    fe_beam_params p = { EI, lb, mb, 0, 0, 0, 0, 200 };
+    fe_beam_params p = { EI, lb, mb, 0, 0, 0, 0, 200, 0 };
     fe_beam *fe = NULL;
     double w[4];
     require("fe_beam_create", fe_beam_create(&p, &fe));
@@ -338,7 +338,7 @@ static void test_transient(void)
 
     /* Rigid beam: the absolute tip follows f up to the quasi-static deflection
      * mb lb^4 |f''|/(8 EI) (comoving), or up to the free vibration f'(0)/omega_1 (rest). */
-    fe_beam_params p = { 57.4e8, 5.0, 0.7, 0, 0, 0, 0, 8 };
+    fe_beam_params p = { 57.4e8, 5.0, 0.7, 0, 0, 0, 0, 8, 0 };
     fe_beam *fe = NULL;
     double w1, f2max = 0.0;
     for (int j = 0; j < NO; j++) {
@@ -445,9 +445,47 @@ static void test_transient(void)
     fe_beam_free(fe);
 }
 
+/* The geometric stiffness of the axial force (docs/gravity.md §2) against two published
+ * stability limits: a standing lone cantilever buckles under its own weight at Greenhill's
+ * gamma = mb g lb^3/EI = 7.837347 (Timoshenko & Gere, Theory of Elastic Stability, §2.10),
+ * and a weightless one under a dead tip load at Euler's P lb^2/EI = pi^2/4; below either the
+ * stiffness is positive definite (fe_beam_modes succeeds), above it is not (-3). */
+static void test_geometric(void)
+{
+    const double lb = 5.0, mb = 0.7, g = 9.81, gamma_c = 7.837347;
+    for (int k = 0; k < 2; ++k) {
+        double f = k ? 1.001 : 0.999;
+        fe_beam_params p = { mb * g * lb * lb * lb / (gamma_c * f), lb, mb, 0, 0, g, 0, 60, 2 };
+        fe_beam *fe = NULL;
+        double w1;
+        int rc = fe_beam_create(&p, &fe) == 0 ? fe_beam_modes(fe, 1, &w1, NULL) : -9;
+        printf("%s  standing lone cantilever at %.3f x Greenhill's gamma: %s\n",
+               (rc == 0) == (f < 1) ? "PASS" : "FAIL", f,
+               rc == 0 ? "stable" : "K not positive definite (buckled)");
+        n_check++;
+        n_fail += (rc == 0) != (f < 1);
+        fe_beam_free(fe);
+    }
+    /* Euler: tip load only (mb tiny, so its weight is negligible): P_c = pi^2 EI/(4 lb^2) */
+    for (int k = 0; k < 2; ++k) {
+        double f = k ? 1.001 : 0.999, mp = 0.07, EI = 4.0 * mp * g * lb * lb / (M_PI * M_PI) / f;
+        fe_beam_params p = { EI, lb, 1e-9, mp, 5.0, g, 1, 60, 2 };
+        fe_beam *fe = NULL;
+        double w1;
+        int rc = fe_beam_create(&p, &fe) == 0 ? fe_beam_modes(fe, 1, &w1, NULL) : -9;
+        printf("%s  tip-loaded cantilever at %.3f x Euler's load: %s\n",
+               (rc == 0) == (f < 1) ? "PASS" : "FAIL", f,
+               rc == 0 ? "stable" : "K not positive definite (buckled)");
+        n_check++;
+        n_fail += (rc == 0) != (f < 1);
+        fe_beam_free(fe);
+    }
+}
+
 int main(void)
 {
     const clock_t c0 = clock();
+    test_geometric();
     test_cantilever();
     test_static();
     test_pendulum();

@@ -21,7 +21,12 @@
  *    by the closed form and by BDF (20 modes, 40 elements), yp within 1e-6 and wL within
  *    1e-3 of their maxima (measured 3.9e-8 and 2.9e-5; the tip carries the truncated
  *    point-load response of the modes beyond the 20 kept).  Projecting lc theta0 instead
- *    of lc sin(theta0) would be off by theta0^2/6 = 4e-4 in yp. */
+ *    of lc sin(theta0) would be off by theta0^2/6 = 4e-4 in yp.
+ * 5. The beam's own weight (docs/gravity.md): the FE model with the geometric stiffness of
+ *    T(x) = +-(mp g + mb g (lb - x)) against the numerical eigenset (frequencies of the
+ *    paper beam hanging, the lone beam hanging and a standing beam, 1e-5) and the paper
+ *    case hanging against the FE transient (Newmark + Richardson): wL and yp within 1e-3,
+ *    while the weightless modal run misses it by far more. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -79,12 +84,12 @@ int main(void)
 
     /* 1. frequencies */
     {
-        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 120};
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 120, 0};
         fe_beam *fe;
         double w_fe[6];
         CHECK("fe create", fe_beam_create(&fp, &fe) == 0);
         CHECK("fe modes", fe_beam_modes(fe, 6, w_fe, NULL) == 0);
-        bp_flex_params p = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1};
+        bp_flex_params p = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, BP_GRAVITY_NONE, 0};
         bp_flexmodes *m;
         bp_flexmodes_create(&p, 6, &m);
         for (int j = 0; j < 6; ++j)
@@ -109,7 +114,7 @@ int main(void)
 
     /* 2. N_bj decided by the FE transient (comoving) */
     {
-        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 20};
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 20, 0};
         fe_beam *fe;
         fe_beam_create(&fp, &fe);
         CHECK("fe transient (Newmark + Richardson)",
@@ -129,7 +134,7 @@ int main(void)
 
     /* 3. rest start against the time-exact FE solution */
     {
-        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 40};
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 40, 0};
         fe_beam *fe;
         fe_beam_create(&fp, &fe);
         CHECK("fe transient (modal, exact in time)",
@@ -146,7 +151,7 @@ int main(void)
     /* 4. free swing from an initial angle against the FE free vibration */
     {
         const double th0 = 0.05, lc = 5.0;
-        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, lc, 9.81, 1, 40};
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, lc, 9.81, 1, 40, 0};
         fe_beam *fe;
         CHECK("fe create (free swing)", fe_beam_create(&fp, &fe) == 0);
         int nd = fe_beam_ndof(fe);
@@ -192,6 +197,48 @@ int main(void)
                              : "free swing (closed form): wL matches the FE free vibration (rel)",
                       ew, 0.0, 1e-3);
         }
+    }
+    /* 5. gravity */
+    {
+        struct { const char *what; double EI; int pend, grav; } v[] = {
+            {"paper beam hanging", 57.4, 1, 1}, {"lone beam hanging", 57.4, 0, 1},
+            {"standing beam, EI 200 N m^2", 200.0, 1, 2}};
+        for (int k = 0; k < 3; ++k) {
+            fe_beam_params fp = {v[k].EI, 5.0, 0.7, 0.07, 5.0, 9.81, v[k].pend, 120, v[k].grav};
+            bp_flex_params p = {v[k].EI, 5.0, 0.7, 0.07, 5.0, 9.81, v[k].pend, v[k].grav, 0};
+            fe_beam *fe = NULL;
+            bp_flexmodes *m = NULL;
+            double w_fe[6], e = 0.0;
+            int ok = fe_beam_create(&fp, &fe) == 0 && fe_beam_modes(fe, 6, w_fe, NULL) == 0 &&
+                     bp_flexmodes_create(&p, 6, &m) == 0;
+            for (int j = 0; ok && j < 6; ++j)
+                e = fmax(e, fabs(w_fe[j] / m->omega_rad_s[j] - 1.0));
+            char what[128];
+            snprintf(what, sizeof what, "%s: FE (geometric stiffness) = gravmodes, 6 modes",
+                     v[k].what);
+            CHECK_ABS(what, ok ? e : NAN, 0.0, 1e-5);
+            bp_flexmodes_free(m);
+            fe_beam_free(fe);
+        }
+        fe_beam_params fp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, 40, 1};
+        fe_beam *fe;
+        fe_beam_create(&fp, &fe);
+        CHECK("fe transient with gravity (Newmark + Richardson)",
+              fe_beam_base_transient(fe, 0.01, wb, 0.3, 0, 1e-3, NT, t, wl, yp) == 0);
+        fe_beam_free(fe);
+        double ew, ey, nw, ny;
+        bp_case c = paper_case(0, BP_INIT_COMOVING);
+        c.gravity = BP_GRAVITY_HANGING;
+        compare(&c, wl, yp, &ew, &ey);
+        c.gravity = BP_GRAVITY_NONE;
+        compare(&c, wl, yp, &nw, &ny);
+        printf("  hanging paper case against the FE transient: wL %.2e yp %.2e "
+               "(the weightless modes: wL %.2e yp %.2e)\n", ew, ey, nw, ny);
+        CHECK_ABS("hanging: wL matches the FE transient with geometric stiffness (rel)", ew,
+                  0.0, 1e-3);
+        CHECK_ABS("hanging: yp matches the FE transient with geometric stiffness (rel)", ey,
+                  0.0, 1e-3);
+        CHECK("the weightless modes miss the hanging FE response by > 10%", nw > 0.1 && ny > 0.1);
     }
     return bp_check_end();
 }

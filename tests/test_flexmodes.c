@@ -52,7 +52,7 @@ int main(void)
                       cantilever_k[jb], 1e-9);
             ++jb;
         }
-        bp_flex_params lone = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 0};
+        bp_flex_params lone = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 0, BP_GRAVITY_NONE, 0};
         bp_flexmodes *m;
         CHECK("lone-beam modes", bp_flexmodes_create(&lone, 4, &m) == 0);
         for (int j = 0; j < 4; ++j)
@@ -115,7 +115,7 @@ int main(void)
      * sum_j (N_bj/N_jj) psi_j(x) -> 1 and sum_j (N_bj/N_jj) Y_j -> 1 (the static solution
      * is the rigid translation of beam AND pendulum, docs/models.md §3). */
     {
-        bp_flex_params pp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1};
+        bp_flex_params pp = {57.4, 5.0, 0.7, 0.07, 5.0, 9.81, 1, BP_GRAVITY_NONE, 0};
         bp_flexmodes *m;
         int n = 40;
         CHECK("paper modes", bp_flexmodes_create(&pp, n, &m) == 0);

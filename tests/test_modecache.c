@@ -103,6 +103,30 @@ static void test_cache_api(void)
     CHECK("0.0 and -0.0 are different keys", z1 && z2 && z1 != z2);
     bp_flexmodes_free(z1);
     bp_flexmodes_free(z2);
+    /* the beam's own weight and the coupled model's tip weight are part of the key */
+    bp_flex_params gh = p, gt = p;
+    gh.gravity = BP_GRAVITY_HANGING;
+    gt.gravity = BP_GRAVITY_HANGING;
+    gt.pendulum = 0;
+    gt.tip_weight = 1;
+    bp_flexmodes *g0 = NULL, *g1 = NULL, *g2 = NULL, *g3 = NULL, *gref = NULL;
+    bp_modecache_flex(mc, &p, 3, &g0);
+    bp_modecache_flex(mc, &gh, 3, &g1);
+    bp_flexmodes_create(&gh, 3, &gref);
+    CHECK("gravity = hanging: another set, bit-for-bit the computed one",
+          g0 && g1 && g0 != g1 && gref && same_flex(g1, gref) &&
+          g1->omega_rad_s[0] != g0->omega_rad_s[0]);
+    gt.pendulum = 0;
+    bp_modecache_flex(mc, &gt, 3, &g2);
+    gt.tip_weight = 0;
+    bp_modecache_flex(mc, &gt, 3, &g3);
+    CHECK("the tip weight: another set", g2 && g3 && g2 != g3 &&
+          g2->omega_rad_s[0] != g3->omega_rad_s[0]);
+    bp_flexmodes_free(g0);
+    bp_flexmodes_free(g1);
+    bp_flexmodes_free(g2);
+    bp_flexmodes_free(g3);
+    bp_flexmodes_free(gref);
     bp_flexmodes *bad = NULL;
     bp_flex_params pb = p;
     pb.EI_Nm2 = -1;

@@ -41,6 +41,8 @@ fi
 case_ini="$tmp/case.ini"
 cat > "$case_ini" <<'EOF'
 [beam]
+; the paper's weightless beam (docs/gravity.md): section 5 checks the paper's energy exchange
+gravity = none
 EI_Nm2 = 57.4
 length_m = 5
 mass_per_length_kg_m = 0.7
@@ -194,7 +196,7 @@ expect_bad "vary the derived key instead" "varying EI_Nm2 when the case gives ka
 expect_bad "1 <= K <= N" "bad --shard" -- "$case_ini" $V --shard 3/2 -o "$tmp/x"
 
 echo "-- 5. modes-only = bpsim modes; energy exchange"
-printf '[beam]\nkappa_o = 1\nmu_r = 50\n' > "$tmp/nd.ini"
+printf '[beam]\ngravity = none\nkappa_o = 1\nmu_r = 50\n' > "$tmp/nd.ini"
 "$BPSIM" sweep "$tmp/nd.ini" --modes-only --vary beam.kappa_o=0.5:4:8 -o "$tmp/mo" 2>/dev/null; r1=$?
 "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 3 -o "$tmp/mref" >/dev/null; r2=$?
 paste -d, "$tmp/mo/sweep.csv" "$tmp/mref/modes_sweep.csv" | awk -F, -v nc="$(head -1 "$tmp/mo/sweep.csv" | awk -F, '{print NF}')" '
@@ -208,6 +210,13 @@ sed 's/^t_end_s = 2/t_end_s = 20\nmethod = exact/; s/^flex_modes = 6/flex_modes 
 dips=$(col "$tmp/ee/sweep.csv" wL_env_dip_ratio | tr '\n' ' ')
 echo "$dips" | awk '{ exit !($1 < 0.6 && $2 > 0.9) }'
 check $? "wL envelope dip: paper case $(echo $dips | cut -d' ' -f1) (< 0.6: energy goes to the pendulum), lone beam $(echo $dips | cut -d' ' -f2) (> 0.9)"
+# the beam's own weight as a sweep key (docs/gravity.md): hanging, the dyad separates and
+# the exchange is gone
+BPSIM_SWEEP_STATS=1 "$BPSIM" sweep "$tmp/paper.ini" --vary beam.gravity=none,hanging -j 1 -o "$tmp/gv" 2>"$tmp/gv.err"; rc=$?
+dips=$(col "$tmp/gv/sweep.csv" wL_env_dip_ratio | tr '\n' ' ')
+w1=$(col "$tmp/gv/sweep.csv" w_tilde_1 | tr '\n' ' ')
+[ $rc = 0 ] && echo "$dips" | awk '{ exit !($1 < 0.6 && $2 > 0.9) }' && echo "$w1" | awk '{ exit !($1 < 0.82 && $2 > 0.95) }'
+check $? "--vary beam.gravity=none,hanging: w1 $w1, wL dip $dips (hanging: no exchange)"
 
 echo "-- 6. GNU parallel, Slurm job scripts, MPI"
 if ! command -v parallel >/dev/null 2>&1; then

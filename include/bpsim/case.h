@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "bpsim/flexmodes.h"
+
 #define BP_MAX_LIST 64   /* longest list value (snapshots, stations) */
 #define BP_MAX_SET 256   /* most --set overrides on one command line  */
 #define BP_MAX_LINE 16384 /* longest key = value line of a case file, comments and the
@@ -32,6 +34,7 @@ typedef struct bp_case_s {
     double kappa_o, mu_r;            /* nondimensional alternative (modes only) */
     double damping_ratio;            /* modal damping of the flexural modes, - */
     int nondimensional;              /* 1 when kappa_o/mu_r replace the physical set */
+    int gravity;                     /* bp_gravity (flexmodes.h), docs/gravity.md    */
     /* [pendulum] */
     double mass_kg, cable_length_m, g_m_s2;
     int enabled;
@@ -123,6 +126,17 @@ void bp_case_error_format(const bp_case_error *err, char *buf, size_t len);
 double bp_case_omega_o(const bp_case *c);   /* sqrt(g/lc), rad/s */
 double bp_case_kappa_o(const bp_case *c);
 double bp_case_mu_r(const bp_case *c);
+/* Self-weight and tip-load parameters of docs/gravity.md §1 (whatever beam.gravity says):
+ * gamma = mb g lb^3/EbIb (= kappa_o^4 lc/lb) and mp g lb^2/EbIb (= gamma/mu_r; 0 without
+ * the pendulum).  NaN when the case has no flexural beam. */
+double bp_case_gamma(const bp_case *c);
+double bp_case_tip_load(const bp_case *c);
+
+/* The flexural eigenproblem of the case (its beam, gravity and, with pendulum = 1 and
+ * pendulum.enabled, its pendulum).  pendulum = 0 gives the lone beam; with tip_weight = 1
+ * it still carries the pendulum's weight at its tip (the coupled model, docs/gravity.md
+ * §5).  The nondimensional form (modes only) has lb = mb = omega_o = 1 and lc = lb. */
+void bp_case_flex_params(const bp_case *c, int pendulum, int tip_weight, bp_flex_params *fp);
 
 /* Every key with its meaning, unit, default and allowed range: plain text for
  * `bpsim keys`, or a Markdown table (markdown = 1) for the README. */
@@ -144,5 +158,6 @@ double bp_case_record_scale(const bp_case *c, int fmt);
 const char *bp_model_name(bp_model_type t);
 const char *bp_method_name(bp_method m);
 const char *bp_linsolver_name(bp_linsolver l);
+const char *bp_gravity_name(int gravity);
 
 #endif

@@ -15,8 +15,8 @@
 #include "cli/cli.h"
 
 typedef struct {
-    const char *out_dir, *kappa_spec;
-    double mu_r;
+    const char *out_dir, *kappa_spec, *gravity;
+    double mu_r, lc_over_lb;
     int n_modes, n_set, cable, axial;
     const char *set[BP_MAX_SET];
 } modes_args;
@@ -32,6 +32,12 @@ static const cli_opt modes_opts[] = {
             "nondimensional sweep of kappa_o over N points from A to B (paper Fig. 3)"),
     CLI_NUM("mu-r", 0, modes_args, mu_r, "M", 1, 0, INFINITY,
             "mass ratio mu_r of the --kappa-o sweep"),
+    CLI_STR("gravity", 0, modes_args, gravity, "none|hanging|standing",
+            "the beam's own weight in the --kappa-o sweep (default none: the paper's "
+            "two-parameter problem; docs/gravity.md)"),
+    CLI_NUM("lc-over-lb", 0, modes_args, lc_over_lb, "R", 1, 0, 1e4,
+            "cable-to-beam length ratio lc/lb of the --kappa-o sweep with gravity "
+            "(default 1; gamma = kappa_o^4 R)"),
     CLI_HELP_OPT,
     CLI_END
 };
@@ -39,6 +45,7 @@ static const cli_opt modes_opts[] = {
 static void modes_init(void *args)
 {
     ((modes_args *)args)->mu_r = NAN;
+    ((modes_args *)args)->lc_over_lb = NAN;
 }
 
 static const char *const mode_cols[] = {"mode",     "omega_rad_s",       "w_tilde",
@@ -115,8 +122,11 @@ static int write_table(const bp_table *t, const char *dir, const char *name)
     return write_tables(1, &t, dir, &name);
 }
 
-/* The --kappa-o sweep's rows into t; returns 0, CLI_EXIT_SOLVER or CLI_EXIT_NOMEM. */
-static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, int nm)
+/* The --kappa-o sweep's rows into t, with gravity grav and lc/lb = ratio (docs/gravity.md
+ * §1); returns 0, CLI_EXIT_BADINPUT (a standing beam buckles), CLI_EXIT_SOLVER or
+ * CLI_EXIT_NOMEM. */
+static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, int nm,
+                      int grav, double ratio)
 {
     double *row = calloc((size_t)t->ncols, sizeof(double));
     if (!row)
@@ -125,7 +135,18 @@ static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, in
     for (int i = 0; i < np && !rc; ++i) {
         double ko = np == 1 ? k0 : k0 + (k1 - k0) * i / (np - 1);
         bp_flexmodes *m;
-        if (bp_flexmodes_create_nd(ko, mu_r, nm, &m)) {
+        bp_flex_params fp;
+        bp_flex_params_nd_gravity(ko, mu_r, ratio, grav, &fp);
+        int mrc = bp_flexmodes_create(&fp, nm, &m);
+        if (mrc == -2) {
+            double gam = pow(ko, 4.0) * ratio;
+            fprintf(stderr, "bpsim: --gravity standing: the beam buckles under its own weight "
+                    "and the pendulum's at kappa_o = %g (gamma = %g, tip load %g); keep "
+                    "kappa_o below that point\n", ko, gam, gam / mu_r);
+            rc = CLI_EXIT_BADINPUT;
+            break;
+        }
+        if (mrc) {
             fprintf(stderr, "bpsim: modes failed at kappa_o = %g\n", ko);
             rc = CLI_EXIT_SOLVER;
             break;
@@ -158,13 +179,26 @@ static int cmd_modes_sweep(const modes_args *a)
         fprintf(stderr, "bpsim: --kappa-o needs --mu-r M\n");
         return CLI_EXIT_BADINPUT;
     }
+    int grav = BP_GRAVITY_NONE;
+    if (a->gravity) {
+        for (grav = BP_GRAVITY_STANDING; grav >= 0; --grav)
+            if (!strcmp(a->gravity, bp_gravity_name(grav)))
+                break;
+        if (grav < 0) {
+            fprintf(stderr, "bpsim: --gravity %s: expected none, hanging or standing\n",
+                    a->gravity);
+            return CLI_EXIT_BADINPUT;
+        }
+    }
+    double ratio = isfinite(a->lc_over_lb) ? a->lc_over_lb : 1.0;
     int nm = a->n_modes ? a->n_modes : 3;
     static const char *const fixed[] = {"kappa_o", "mu_r"};
     static const char *const stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx",
                                        "log10_yp_over_wmx"};
     bp_table t;
     int rc = table_named(&t, 2, fixed, 4, stem, nm) ? cli_nomem("modes")
-                                                     : sweep_rows(&t, k0, k1, np, a->mu_r, nm);
+                                                     : sweep_rows(&t, k0, k1, np, a->mu_r, nm,
+                                                                  grav, ratio);
     if (!rc) {
         const char *dir = a->out_dir ? a->out_dir : "out/modes-sweep";
         rc = write_table(&t, dir, "modes_sweep.csv");
@@ -268,14 +302,9 @@ static int flex_eigenset(const bp_case *c, int nm, bp_flexmodes **m)
                 "modes (use --cable or --axial for the axial subsystems)\n", c->path);
         return CLI_EXIT_BADINPUT;
     }
-    int rc;
-    if (c->nondimensional) {
-        rc = bp_flexmodes_create_nd(c->kappa_o, c->enabled ? c->mu_r : INFINITY, nm, m);
-    } else {
-        bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m, c->mass_kg,
-                             c->cable_length_m, c->g_m_s2, c->enabled};
-        rc = bp_flexmodes_create(&fp, nm, m);
-    }
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);          /* beam.gravity included (docs/gravity.md) */
+    int rc = bp_flexmodes_create(&fp, nm, m);
     if (rc) {
         fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c->path);
         return CLI_EXIT_SOLVER;
@@ -308,6 +337,8 @@ static void print_flex(const bp_case *c, const bp_flexmodes *m, const bp_table *
            c->name, m->kappa_o, m->mu_r, m->omega_o_rad_s,
            c->nondimensional ? " (nondimensional: lb = mb = omega_o = 1, N in units of mb lb)"
                              : "");
+    printf("# gravity = %s: gamma = mb g lb^3/EbIb = %.6g, tip load mp g lb^2/EbIb = %.6g "
+           "(docs/gravity.md)\n", bp_gravity_name(c->gravity), m->gamma, m->tip_load);
     printf("%4s %14s %11s %13s %11s %17s %12s %12s\n", "mode", "omega_rad_s", "w_tilde",
            "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx", "Njj_kg", "Nbj_kg");
     for (long j = 0; j < t->nrows; ++j) {
@@ -366,6 +397,11 @@ static int modes_main(const cli_command *cmd, int npos, char **pos, void *args)
         return cmd_modes_cable(a, &c);
     if (a->axial)
         return cmd_modes_axial(a, &c);
+    if (a->gravity || isfinite(a->lc_over_lb)) {
+        fprintf(stderr, "bpsim modes: --gravity and --lc-over-lb belong to the --kappa-o sweep; "
+                "a case file sets beam.gravity (--set beam.gravity=...)\n");
+        return CLI_EXIT_BADINPUT;
+    }
     return cmd_modes_flex(a, &c);
 }
 
@@ -373,7 +409,7 @@ const cli_command cli_cmd_modes = {
     .name = "modes",
     .synopsis = "CASE [--set S.K=V]... [--modes K] [-o DIR]\n"
                 "CASE --cable | --axial [--modes K] [-o DIR]\n"
-                "--kappa-o A:B:N --mu-r M [--modes K] [-o DIR]",
+                "--kappa-o A:B:N --mu-r M [--gravity G] [--lc-over-lb R] [--modes K] [-o DIR]",
     .summary = "beam-pendulum eigenset: table on stdout; DIR/modes.csv, DIR/shapes.csv;\n"
                "--cable: cable + tip-mass modes (DIR/cable_modes.csv); --axial: coupled\n"
                "beam-cable extensional modes (DIR/axial_modes.csv); --kappa-o: the\n"

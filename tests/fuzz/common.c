@@ -224,15 +224,11 @@ BP_FUZZ_FN void bp_fuzz_check_flexmodes(const bp_case *c, int n)
 {
     bp_flexmodes *m = NULL;
     int rc;
-    if (c->nondimensional) {
-        rc = bp_flexmodes_create_nd(c->kappa_o, c->enabled ? c->mu_r : INFINITY, n, &m);
-    } else {
-        if (!isfinite(c->EI_Nm2))
-            return;
-        bp_flex_params fp = {c->EI_Nm2, c->length_m, c->mass_per_length_kg_m, c->mass_kg,
-                             c->cable_length_m, c->g_m_s2, c->enabled};
-        rc = bp_flexmodes_create(&fp, n, &m);
-    }
+    if (!c->nondimensional && !isfinite(c->EI_Nm2))
+        return;
+    bp_flex_params fp;
+    bp_case_flex_params(c, 1, 0, &fp);
+    rc = bp_flexmodes_create(&fp, n, &m);
     if (rc)   /* `bpsim modes` reports "the eigenset could not be computed" (exit 3) */
         return;
     for (int j = 0; j < m->n; ++j) {

@@ -126,8 +126,8 @@ static int bp_fuzz_resonance(const bp_case *cur, unsigned pick, double *f_hz)
     bp_case_error err;
     if (bp_case_validate(&c, 0, &err) || c.type != BP_MODEL_LINEAR)
         return -1;
-    bp_flex_params fp = {c.EI_Nm2, c.length_m, c.mass_per_length_kg_m, c.mass_kg,
-                         c.cable_length_m, c.g_m_s2, c.enabled};
+    bp_flex_params fp;
+    bp_case_flex_params(&c, 1, 0, &fp);
     bp_flexmodes *m;
     if (bp_flexmodes_create(&fp, c.flex_modes, &m))
         return -1;

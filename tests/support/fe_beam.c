@@ -20,6 +20,8 @@ static int params_ok(const fe_beam_params *p)
         return 0;
     if (p->pendulum && (!(p->mass_kg > 0.0) || !(p->cable_length_m > 0.0) || !(p->g_m_s2 > 0.0)))
         return 0;
+    if (p->gravity < 0 || p->gravity > 2 || (p->gravity && !(p->g_m_s2 > 0.0)))
+        return 0;
     return isfinite(p->EI_Nm2) && isfinite(p->length_m) && isfinite(p->mass_per_length_kg_m);
 }
 
@@ -39,6 +41,30 @@ void fe_beam_free(fe_beam *fe)
 int fe_beam_ndof(const fe_beam *fe)
 {
     return fe ? fe->ndof : -1;
+}
+
+/* Geometric stiffness of element e: int T(x) N_a'(x) N_b'(x) dx over the element, Hermite
+ * cubics N = (1 - 3s^2 + 2s^3, h(s - 2s^2 + s^3), 3s^2 - 2s^3, h(s^3 - s^2)), s = local
+ * coordinate in [0, 1]; the integrand is a polynomial of degree 5 in s (T linear), so the
+ * 3-point Gauss rule is exact. */
+static void geometric_element(const fe_beam_params *p, int e, double h, double kg[4][4])
+{
+    memset(kg, 0, 16 * sizeof(double));
+    if (!p->gravity)
+        return;
+    const double gs[3] = {0.5 - 0.5 * sqrt(0.6), 0.5, 0.5 + 0.5 * sqrt(0.6)};
+    const double gw[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+    const double sign = p->gravity == 2 ? -1.0 : 1.0, g = p->g_m_s2;
+    const double tip = p->pendulum ? p->mass_kg * g : 0.0;
+    for (int q = 0; q < 3; q++) {
+        const double s = gs[q], x = (e + s) * h;
+        const double T = sign * (tip + p->mass_per_length_kg_m * g * (p->length_m - x));
+        const double d[4] = {(-6.0 * s + 6.0 * s * s) / h, 1.0 - 4.0 * s + 3.0 * s * s,
+                             (6.0 * s - 6.0 * s * s) / h, 3.0 * s * s - 2.0 * s};
+        for (int a = 0; a < 4; a++)
+            for (int b = 0; b < 4; b++)
+                kg[a][b] += gw[q] * h * T * d[a] * d[b];
+    }
 }
 
 int fe_beam_create(const fe_beam_params *p, fe_beam **out)
@@ -87,9 +113,11 @@ int fe_beam_create(const fe_beam_params *p, fe_beam **out)
     };
     for (int e = 0; e < ne; e++) {
         const int base = 2 * e;
+        double kg[4][4];
+        geometric_element(p, e, h, kg);
         for (int a = 0; a < 4; a++)
             for (int b = 0; b < 4; b++) {
-                fe->K_full[IDX(base + a, base + b, nf)] += ke[a][b];
+                fe->K_full[IDX(base + a, base + b, nf)] += ke[a][b] + kg[a][b];
                 fe->M_full[IDX(base + a, base + b, nf)] += me[a][b];
             }
     }

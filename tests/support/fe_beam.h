@@ -25,6 +25,10 @@ typedef struct {
     double g_m_s2;               /* g  (ignored when pendulum = 0)                     */
     int pendulum;                /* 1: pendulum mass DOF present; 0: lone cantilever   */
     int n_elem;                  /* number of beam elements, >= 1                      */
+    int gravity;                 /* 0 weightless; 1 hanging, 2 standing: the axial force
+                                  * T(x) = +-(mp g + mb g (lb - x)) (mp g only with the
+                                  * pendulum) adds the geometric stiffness int T N_a' N_b'
+                                  * (3-point Gauss per element: exact), docs/gravity.md §2 */
 } fe_beam_params;
 
 /* The assembled model.  A plain struct so that tests can inspect the matrices; treat it as

@@ -18,6 +18,7 @@ bp_case bp_test_paper_case(bp_model_type type, double a_b_m)
     bp_case c;
     bp_case_defaults(&c);
     c.type = type;
+    c.gravity = BP_GRAVITY_NONE;     /* the paper's weightless beam (docs/gravity.md) */
     c.EI_Nm2 = 57.4;
     c.length_m = 5.0;
     c.mass_per_length_kg_m = 0.7;

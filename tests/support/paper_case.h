@@ -13,6 +13,7 @@
  *            linear model does not read them)
  *   base     a_b = a_b_m, 0.4 Hz, zeta_b 0.3 1/s (no stop)
  *   output   t_end 20 s, dt 0.01 s; path and name "test".
+ *   gravity  none: the paper's weightless beam (docs/gravity.md).
  * Validated with bp_test_validate (an error is printed, the case is returned as it is). */
 bp_case bp_test_paper_case(bp_model_type type, double a_b_m);
 
