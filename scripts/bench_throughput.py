@@ -2,7 +2,8 @@
 
   sweep      sweep throughput: points/s of the 1000-point linear kappa_o stiffness sweep
              (cases/stiffness-sweep.ini --vary beam.kappa_o=log:0.5:10:1000 --vary
-             beam.mu_r=50), exact closed form (20 s, 2001 rows) and CVODE BDF (5 s, 501 rows),
+             beam.mu_r=50), exact closed form (20 s, 2001 rows), the same with the beam's
+             own weight (beam.gravity = hanging: numerical modes) and CVODE BDF (5 s, 501 rows),
              with -j 1 and -j 2, the worker reuse (mode cache + CVODE solver recycling) on
              and off (BPSIM_SWEEP_REUSE=0), the parallel efficiency and the CPU time per
              point; plus a sweep whose points share their modes (10 base amplitudes per
@@ -110,6 +111,8 @@ def sec_sweep(args):
     n_amp = 10
     configs = [
         ("exact", [f"beam.kappa_o=log:0.5:10:{n_ex}", "beam.mu_r=50"], [], n_ex, args.reps),
+        ("exact-gravity", [f"beam.kappa_o=log:0.5:10:{n_ex}", "beam.mu_r=50"],
+         ["beam.gravity=hanging"], n_ex, args.reps),
         ("cvode", [f"beam.kappa_o=log:0.5:10:{n_cv}", "beam.mu_r=50"],
          ["solver.method=bdf", "solver.t_end_s=5"], n_cv, cv_reps),
         ("exact-shared-modes", [f"beam.kappa_o=log:0.5:10:{max(1, n_ex // n_amp)}",
@@ -170,7 +173,18 @@ def sec_sweep(args):
              "`--set solver.method=bdf --set solver.t_end_s=5`); every point has its own "
              "modes, so only the solver recycling can act.  exact-shared-modes: `--vary "
              "beam.kappa_o=log:0.5:10:N/10 --vary base.amplitude_m=0.005:0.05:10`: ten points "
-             "per eigenset.  Mode hits and recycled solvers are counted at -j 1.\n")
+             "per eigenset.  Mode hits and recycled solvers are counted at -j 1.  "
+             "exact-gravity: the exact sweep with `--set beam.gravity=hanging` (numerical "
+             "eigensets, docs/gravity.md §3).\n")
+    gv = next((r for r in res if r["label"] == "exact-gravity"), None)
+    ex = next((r for r in res if r["label"] == "exact"), None)
+    if gv and ex:
+        pps = gv["j2_on"]["pps"]
+        L.append(f"Target (docs/gravity.md): the exact kappa_o sweep with gravity at -j 2 >= "
+                 f"1000 points/s: **{pps:.0f} points/s, {'met' if pps >= 1000 else 'MISSED'}** "
+                 f"({pps / ex['j2_on']['pps']:.2f} of the closed form's "
+                 f"{ex['j2_on']['pps']:.0f} points/s in the same run; CPU per point "
+                 f"{gv['j1_on']['cpu_ms']:.2f} ms against {ex['j1_on']['cpu_ms']:.2f} ms).\n")
     return "\n".join(L)
 
 
