@@ -43,6 +43,8 @@ typedef struct {
 } bp_fuzz_param;
 
 static const char *const bp_fuzz_initial[] = {"comoving", "rest", "Rest", "frozen", NULL};
+static const char *const bp_fuzz_gravity[] = {"none", "hanging", "standing", "Hanging",
+                                              "upside-down", NULL};
 static const char *const bp_fuzz_cable_model[] = {"rigid", "spring", "distributed", "slack",
                                                   NULL};
 static const double bp_fuzz_sp_kappa[] = {
@@ -63,6 +65,7 @@ static const bp_fuzz_param bp_fuzz_params[] = {
     {"beam.kappa_o", P_LOG, 0.01, 100, NULL, bp_fuzz_sp_kappa},
     {"beam.mu_r", P_LOG, 1e-3, 1e9, NULL, bp_fuzz_sp_tiny},
     {"beam.damping_ratio", P_LIN, 0, 1, NULL, bp_fuzz_sp_ratio},
+    {"beam.gravity", P_ENUM, 0, 0, bp_fuzz_gravity, NULL},
     {"pendulum.mass_kg", P_LOG, 1e-6, 1e9, NULL, bp_fuzz_sp_tiny},
     {"pendulum.length_m", P_LOG, 1e-4, 1e4, NULL, bp_fuzz_sp_tiny},
     {"pendulum.g_m_s2", P_LOG, 1e-3, 1e3, NULL, bp_fuzz_sp_tiny},
@@ -436,6 +439,10 @@ static int bp_fuzz_run_one(const uint8_t *data, size_t size)
     /* a distributed cable has ~4 states per segment: a dense matrix of 2254 segments is
      * 650 MB and one factorisation minutes (found by the fuzzer) */
     if (dense && c.segments > cap / 4) { snprintf(v, sizeof v, "%d", cap / 4); bp_fuzz_apply(&c, "cable.segments", v); }
+    /* the beam's own weight: numerical eigensets cost O(N^3) in their basis of up to 400
+     * terms (docs/gravity.md §3), and the harness builds them several times per input */
+    if (c.gravity != BP_GRAVITY_NONE && c.flex_modes > 40)
+        bp_fuzz_apply(&c, "model.flex_modes", "40");
     int states = 2 * (c.type == BP_MODEL_CABLE ? c.cable_modes
                       : c.type == BP_MODEL_AXIAL ? c.axial_modes : c.flex_modes);
     if (states > 400 && c.max_steps > 300)
