@@ -4,6 +4,7 @@
 #include "bpsim/sweep.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -170,7 +171,10 @@ int bp_sweep_point_case(const bp_sweep_plan *p, long i, bp_case *c, bp_case_erro
         snprintf(assign[a], sizeof assign[a], "%s=%s", p->axes[a].key, p->axes[a].values[idx[a]]);
         sets[n++] = assign[a];
     }
-    int rc = bp_case_load(p->case_path, n, sets, p->modes_only, c, err);
+    /* the bytes read once by bp_sweep_plan_init: an edit of the file during the sweep
+     * cannot reach a point (the fingerprint is of the same bytes) */
+    int rc = bp_case_load_text(p->case_path, p->case_text, p->case_len, n, sets,
+                               p->modes_only, c, err);
     if (rc)
         return rc;
     /* a varied value that validation replaced (a derived key of the file wins) */
@@ -205,21 +209,45 @@ void bp_sweep_plan_free(bp_sweep_plan *p)
     for (int k = 0; k < p->n_set; ++k)
         free(p->set[k]);
     free(p->set);
+    free(p->case_text);
     memset(p, 0, sizeof *p);
 }
 
-static uint64_t hash_file(const char *path, int *ok)
+/* The whole case file into p->case_text (malloc'ed); returns 0, or 2 with err. */
+static int read_case(bp_sweep_plan *p, const char *path, char *err, size_t errlen)
 {
-    uint64_t h = FNV_INIT;
     FILE *fp = fopen(path, "rb");
-    *ok = fp != NULL;
-    if (!fp) return h;
-    char buf[8192];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
-        h = fnv1a(h, buf, n);
-    fclose(fp);
-    return h;
+    int e = fp ? 0 : errno;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    while (fp) {
+        if (n == cap) {
+            char *nb = cap < BP_SWEEP_CASE_MAX ? realloc(buf, cap ? 2 * cap : 8192) : NULL;
+            if (!nb) {
+                e = cap < BP_SWEEP_CASE_MAX ? ENOMEM : EFBIG;
+                break;
+            }
+            buf = nb;
+            cap = cap ? 2 * cap : 8192;
+        }
+        errno = 0;
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (!got) {
+            if (ferror(fp)) e = errno ? errno : EIO;
+            break;
+        }
+    }
+    if (fp) fclose(fp);
+    if (e) {
+        free(buf);
+        snprintf(err, errlen, "%s: cannot read the case file: %s", path,
+                 e == EFBIG ? "larger than 16 MB" : strerror(e));
+        return 2;
+    }
+    p->case_text = buf;
+    p->case_len = n;
+    return 0;
 }
 
 static void case_error_text(const bp_case_error *e, char *out, size_t len)
@@ -301,8 +329,9 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
             goto fail;
         }
     }
-    int readable;
-    p->case_hash = hash_file(case_path, &readable);
+    if (read_case(p, case_path, err, errlen))
+        goto fail;
+    p->case_hash = fnv1a(FNV_INIT, p->case_text, p->case_len);
     /* the fingerprint: case bytes, overrides, axes with every value, mode (not the path,
      * so shards run on other hosts or from other directories agree) */
     uint64_t h = FNV_INIT;

@@ -245,6 +245,24 @@ else
   bad "$fa not built (make all builds it)"
 fi
 
+# a sweep reads its case once: editing the case file while the sweep runs cannot mix two
+# cases under one fingerprint (the rows equal those of a sweep of the original case)
+cp "$good" "$tmp/sw-case.ini"
+"$BPSIM" sweep "$tmp/sw-case.ini" --vary base.frequency_hz=0.3:0.5:100 -j 1 --no-progress \
+  -o "$tmp/sw-edit" 2>"$tmp/sw-edit.err" &
+swpid=$!
+k=0
+while [ ! -e "$tmp/sw-edit/points/p00000000.csv" ] && [ $k -lt 1000 ]; do sleep 0.01; k=$((k+1)); done
+sed 's/^amplitude_m = 0.01/amplitude_m = 0.05/' "$good" > "$tmp/sw-case.new" && mv "$tmp/sw-case.new" "$tmp/sw-case.ini"
+wait $swpid; swrc=$?
+"$BPSIM" sweep "$good" --vary base.frequency_hz=0.3:0.5:100 -j 1 --no-progress -o "$tmp/sw-ref" 2>"$tmp/sw-ref.err"
+if [ $swrc -eq 0 ] && sed 's/,[^,]*$//' "$tmp/sw-edit/sweep.csv" > "$tmp/swe-rows" &&
+   sed 's/,[^,]*$//' "$tmp/sw-ref/sweep.csv" > "$tmp/swr-rows" && cmp -s "$tmp/swe-rows" "$tmp/swr-rows"; then
+  ok "case edited during a sweep (after point 0 was stored): every row is of the original case"
+else
+  bad "case edited during a sweep: exit $swrc, rows differ from the original case's: $(diff "$tmp/swe-rows" "$tmp/swr-rows" 2>&1 | head -c 300) $(cat "$tmp/sw-ref.err" "$tmp/sw-edit.err" | head -c 300)"
+fi
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then

@@ -15,6 +15,7 @@
 #define BP_SWEEP_MAX_POINTS 10000000L    /* points of one sweep                      */
 #define BP_SWEEP_LINE_MAX 8192           /* longest result row                       */
 #define BP_SWEEP_FULL_CHECK 20000L       /* plans up to this size validate every point */
+#define BP_SWEEP_CASE_MAX (16u << 20)    /* largest case file of a sweep (bytes)      */
 
 /* One --vary axis: the key and its values as text (exactly what bp_case_set receives). */
 typedef struct {
@@ -35,7 +36,10 @@ typedef struct {
     bp_sweep_axis axes[BP_SWEEP_MAX_AXES];
     long n_points;
     int modes_only;         /* 1: each point computes the eigenset only (no run)    */
-    uint64_t case_hash;     /* FNV-1a of the case file's bytes                      */
+    char *case_text;        /* the case file's bytes, read once: every point is parsed
+                               from them, never from the file again                  */
+    size_t case_len;
+    uint64_t case_hash;     /* FNV-1a of case_text                                  */
     char fingerprint[17];   /* hex FNV-1a of everything above: the sweep's identity */
 } bp_sweep_plan;
 
@@ -55,7 +59,8 @@ void bp_sweep_plan_free(bp_sweep_plan *p);
 /* The per-axis value indices of point i. */
 void bp_sweep_point_index(const bp_sweep_plan *p, long i, int idx[BP_SWEEP_MAX_AXES]);
 
-/* The case of point i: the case file, the --set overrides, then the axis values, then
+/* The case of point i: the case file (its bytes as read by bp_sweep_plan_init), the
+ * --set overrides, then the axis values, then
  * validation (--set semantics: derived keys beam.kappa_o / beam.mu_r recompute EI / mp).
  * A varied key that validation overrides (e.g. beam.EI_Nm2 when the file gives
  * beam.kappa_o) is an error.  Returns 0 or 2 (err filled). */
