@@ -263,6 +263,11 @@ else
   bad "case edited during a sweep: exit $swrc, rows differ from the original case's: $(diff "$tmp/swe-rows" "$tmp/swr-rows" 2>&1 | head -c 300) $(cat "$tmp/sw-ref.err" "$tmp/sw-edit.err" | head -c 300)"
 fi
 
+# a modes ladder sets a mode-count key only
+expect 2 "\-\-modes-key beam.EI_Nm2: not a mode-count key (allowed: model.flex_modes, cable.modes, axial.modes)" \
+  "converge --modes-key beam.EI_Nm2 refused" -- "$BPSIM" converge "$good" --modes 2,4 --modes-key beam.EI_Nm2 --no-plot -o "$tmp/cvk"
+[ -e "$tmp/cvk" ] && bad "a refused --modes-key left output" || ok "a refused --modes-key wrote nothing"
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then

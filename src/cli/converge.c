@@ -56,8 +56,8 @@ static const cli_opt conv_opts[] = {
     CLI_STR("modes", 0, conv_args, modes, "LIST",
             "also a mode-count ladder, e.g. 2,4,8,16 (reference: the most)"),
     CLI_STR("modes-key", 0, conv_args, modes_key, "KEY",
-            "the key the modes ladder sets (default by model: model.flex_modes, "
-            "cable.modes, axial.modes)"),
+            "the mode-count key the modes ladder sets: model.flex_modes, cable.modes or "
+            "axial.modes (default by model)"),
     CLI_STR("outputs", 0, conv_args, outputs, "LIST",
             "history columns compared (default those of wL_m, phi_rad, Q_N, dTc_pivot_N, "
             "Tb_tip_N the model has)"),
@@ -300,6 +300,15 @@ static int run_plot(const char *dir)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
+/* The keys that count modes: the only ones a modes ladder may set. */
+static int is_modes_key(const char *key)
+{
+    static const char *const keys[] = {"model.flex_modes", "cable.modes", "axial.modes"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i)
+        if (!strcmp(key, keys[i])) return 1;
+    return 0;
+}
+
 static void conv_init(void *args)
 {
     conv_args *a = args;
@@ -409,6 +418,11 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     const char *modes_key = a.modes_key ? a.modes_key
                           : c.type == BP_MODEL_CABLE ? "cable.modes"
                           : c.type == BP_MODEL_AXIAL ? "axial.modes" : "model.flex_modes";
+    if (!is_modes_key(modes_key)) {
+        fprintf(stderr, "bpsim converge: --modes-key %s: not a mode-count key (allowed: "
+                "model.flex_modes, cable.modes, axial.modes)\n", modes_key);
+        return CLI_EXIT_BADINPUT;
+    }
     int modes_list[MAX_LADDER], n_modes = 0;
     if (a.modes) {
         n_modes = split_list(a.modes, modes_txt, MAX_LADDER);
