@@ -1041,6 +1041,16 @@ static int validate_ctx(parse_ctx *p, int modes_only)
                 "the closed form exists for model.type = linear only%s", "");
         return 2;
     }
+    /* a step shorter than the spacing of the doubles near t_end cannot advance time
+     * (t + h == t): CVODE would spin until solver.max_steps ran out */
+    double t_res_s = nextafter(c->t_end_s, INFINITY) - c->t_end_s;
+    if (c->max_step_s > 0 && c->max_step_s < t_res_s) {
+        snprintf(v, sizeof v, "%g", c->max_step_s);
+        set_err(err, file, line_of(p, "solver", "max_step_s"), "solver.max_step_s", v,
+                "below the time resolution of the run (%.3g s: the spacing of the times "
+                "near solver.t_end_s, where t + step == t; 0 = no limit)", t_res_s);
+        return 2;
+    }
     if (c->dt_s > c->t_end_s) {
         snprintf(v, sizeof v, "%g", c->dt_s);
         set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,

@@ -44,6 +44,8 @@ typedef struct {
     long nonfinite_count;
     double nonfinite_t0_s;         /* earliest time of those evaluations                */
     int poisoned;                  /* the breaker tripped: every evaluation now fails    */
+    double max_step_s;             /* the step limit set (0: none), for the hints        */
+    long max_steps;
 } cv_solver;
 
 /* CVodeGetReturnFlagName returns a malloc'ed string: copy it and free it. */
@@ -194,6 +196,8 @@ static int cv_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
         (rc = check_flag(CVodeSetMaxStep(s->cvode, o->max_step_s), "CVodeSetMaxStep", err,
                          errlen)))
         goto fail;
+    s->max_step_s = o->max_step_s > 0 ? o->max_step_s : 0.0;
+    s->max_steps = o->max_steps;
     if (s->adams) {
         s->NLS = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
         if ((rc = check_ptr(s->NLS, "SUNNonlinSol_FixedPoint", err, errlen)))
@@ -315,6 +319,19 @@ static const char *failure_hint(int flag)
     }
 }
 
+/* CV_TOO_MUCH_WORK came from the step limit, not from a stiff or oscillatory solution:
+ * the steps are as long as solver.max_step_s allows, or the rest of the interval (tcur to
+ * tout) needs more than max_steps steps of that length. */
+static int held_at_step_limit(cv_solver *s, double tcur, double tout)
+{
+    realtype h = 0.0;
+    if (!(s->max_step_s > 0))
+        return 0;
+    if ((tout - tcur) / s->max_step_s > (double)s->max_steps)
+        return 1;
+    return CVodeGetCurrentStep(s->cvode, &h) == CV_SUCCESS && fabs(h) >= 0.999 * s->max_step_s;
+}
+
 static int cv_advance(void *impl, double tout, int one_step, double *t_reached, double *y,
                       char *err, size_t errlen)
 {
@@ -334,6 +351,13 @@ static int cv_advance(void *impl, double tout, int one_step, double *t_reached, 
                          "the model's right-hand side gave a non-finite value at t = %.9g s; "
                          "hint: %s", name, tcur, tout, s->nonfinite_t0_s,
                          failure_hint(CV_RHSFUNC_FAIL));
+            else if (flag == CV_TOO_MUCH_WORK && held_at_step_limit(s, tcur, tout))
+                /* the key that caused it is the step limit, not the step count */
+                snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s): "
+                         "the step limit solver.max_step_s = %.6g s holds the steps back (%.6g s "
+                         "of the interval remain, solver.max_steps = %ld); hint: raise "
+                         "solver.max_step_s (0 = no limit) or solver.max_steps", name, tcur,
+                         tout, s->max_step_s, tout - tcur, s->max_steps);
             else
                 snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
                          "hint: %s", name, tcur, tout, failure_hint(flag));
@@ -438,6 +462,8 @@ static int cv_reset(cv_solver *s, const bp_ode *ode, const bp_solver_opts *o, do
         (rc = check_flag(CVodeSetMaxStep(s->cvode, o->max_step_s > 0 ? o->max_step_s : 0.0),
                          "CVodeSetMaxStep", err, errlen)))
         return rc;
+    s->max_step_s = o->max_step_s > 0 ? o->max_step_s : 0.0;
+    s->max_steps = o->max_steps;
     return 0;
 }
 

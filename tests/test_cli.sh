@@ -268,6 +268,16 @@ expect 2 "\-\-modes-key beam.EI_Nm2: not a mode-count key (allowed: model.flex_m
   "converge --modes-key beam.EI_Nm2 refused" -- "$BPSIM" converge "$good" --modes 2,4 --modes-key beam.EI_Nm2 --no-plot -o "$tmp/cvk"
 [ -e "$tmp/cvk" ] && bad "a refused --modes-key left output" || ok "a refused --modes-key wrote nothing"
 
+# a step limit below the time resolution of the run is refused at validation (it spun
+# until max_steps ran out); a failure caused by the step limit names solver.max_step_s
+expect 2 "solver.max_step_s = 1e-300: below the time resolution of the run" "solver.max_step_s = 1e-300 refused" -- \
+  timeout 20 "$BPSIM" run "$good" --set solver.max_step_s=1e-300 -o "$tmp/msr"
+expect 3 "hint: raise solver.max_step_s (0 = no limit) or solver.max_steps" "a step-limit failure names solver.max_step_s" -- \
+  "$BPSIM" run "$good" --set solver.max_step_s=1e-3 --set solver.max_steps=50 -o "$tmp/msr"
+expect 3 "hint: raise solver.max_steps, add modal damping" "a max_steps failure without a step limit keeps its hint" -- \
+  "$BPSIM" run "$good" --set solver.max_steps=5 -o "$tmp/msr"
+[ -e "$tmp/msr" ] && bad "a refused or failed run left output" || ok "refused and failed runs wrote nothing"
+
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md
 if [ -f "$readme" ]; then
