@@ -290,6 +290,13 @@ bpsim_status bpsim_result_stats(const bpsim_result *r, bpsim_stats *st)
     return BPSIM_OK;
 }
 
+int bpsim_result_warnings(const bpsim_result *r) { return r ? r->r.n_warnings : 0; }
+
+const char *bpsim_result_warning(const bpsim_result *r, int i)
+{
+    return r && i >= 0 && i < r->r.n_warnings ? r->r.warnings[i] : NULL;
+}
+
 bpsim_status bpsim_result_write(const bpsim_result *r, const char *dir, bpsim_error *err)
 {
     if (!r || !dir)

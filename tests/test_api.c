@@ -84,6 +84,22 @@ static void test_facade(void)
     CHECK("snapshots identical to the library's",
           r && ok && same_table(bpsim_result_snapshots(r), &lr.snapshots));
     CHECK("model name", r && !strcmp(bpsim_result_model(r), "linear"));
+    CHECK("no warnings (every snapshot within the run)",
+          r && bpsim_result_warnings(r) == 0 && !bpsim_result_warning(r, 0));
+    {   /* a shortened run: the snapshots after t_end are dropped, and the result says so */
+        const char *sh[] = {"solver.t_end_s=1", "beam.kappa_o=1.5", "output.snapshots_s=0.5,2,3"};
+        bpsim_case *cs = load("cases/paper.ini", sh, 3);
+        bpsim_result *rs = NULL;
+        int ran = cs && bpsim_run(cs, &rs, &e) == BPSIM_OK;
+        const char *w = ran ? bpsim_result_warning(rs, 0) : NULL;
+        CHECK("shortened run: one warning naming the dropped snapshot times",
+              ran && bpsim_result_warnings(rs) == 1 && w &&
+                  strstr(w, "2 times after solver.t_end_s = 1 s dropped (2, 3 s)") &&
+                  !bpsim_result_warning(rs, 1) && !bpsim_result_warning(rs, -1) &&
+                  bpsim_table_ncols(bpsim_result_snapshots(rs)) == 2);
+        bpsim_result_free(rs);
+        bpsim_case_free(cs);
+    }
     bpsim_stats st;
     CHECK("stats", r && !bpsim_result_stats(r, &st) && st.steps == lr.stats.steps &&
                        st.states == m->layout.n && !strcmp(st.method, "bdf"));

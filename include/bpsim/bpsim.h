@@ -109,6 +109,13 @@ const char *bpsim_result_model(const bpsim_result *r);
 bpsim_status bpsim_result_peak(const bpsim_result *r, int col, double *max_abs,
                                double *t_s);
 
+/* The run's caveats, each once (summary.json "warnings"; `bpsim run` prints them on
+ * stderr): snapshot times after solver.t_end_s that were dropped, and the coupled model's
+ * rigid cable at a jump of the base velocity.  Their number, and warning i (NULL when i
+ * is out of range or r is NULL). */
+int bpsim_result_warnings(const bpsim_result *r);
+const char *bpsim_result_warning(const bpsim_result *r, int i);
+
 /* The integrator's statistics (summary.json "solver"). */
 typedef struct {
     char method[16];          /* bdf, adams, exact or erk: the method that ran (auto
