@@ -189,11 +189,23 @@ BP_FUZZ_FN void bp_fuzz_check_case(const bp_case *c, int modes_only)
         bp_fuzz_need(c->snapshots_s[i] >= 0 && (i > 0 || c->snapshots_s[i] <= c->t_end_s) &&
                          (i == 0 || c->snapshots_s[i] > c->snapshots_s[i - 1]),
                      "snapshots_s[i]", c->snapshots_s[i]);
-    if (c->type == BP_MODEL_LINEAR) {
+    if (c->motion == BP_BASE_MOVE) {   /* docs/base-motion.md §3: the limits of a move */
+        bp_fuzz_need(c->move_distance_m != 0 && isfinite(c->move_distance_m),
+                     "move_distance_m", c->move_distance_m);
+        BP_FUZZ_POS(c->move_max_speed_m_s);
+        BP_FUZZ_POS(c->move_max_accel_m_s2);
+        BP_FUZZ_NONNEG(c->move_max_jerk_m_s3);
+        BP_FUZZ_NONNEG(c->move_start_s);
+    }
+    if (c->motion != BP_BASE_SINE)
+        bp_fuzz_need(c->type == BP_MODEL_LINEAR || c->type == BP_MODEL_DELAYED ||
+                     c->type == BP_MODEL_COUPLED, "base.motion on a model without base",
+                     (double)c->type);
+    if (c->type == BP_MODEL_LINEAR && c->motion == BP_BASE_SINE) {
         BP_FUZZ_NONNEG(c->amplitude_m);
         BP_FUZZ_POS(c->frequency_hz);
         BP_FUZZ_NONNEG(c->decay_1_s);
-    } else {
+    } else if (c->type != BP_MODEL_LINEAR) {
         /* every other model hangs the pendulum mass on the cable */
         bp_fuzz_need(c->enabled, "pendulum.enabled", c->enabled);
         BP_FUZZ_POS(c->mass_kg);

@@ -58,6 +58,9 @@ static const double bp_fuzz_sp_step[] = {0.0, 1e-300, 1e-9, 1e300, INFINITY, -1.
 static const double bp_fuzz_sp_rtol[] = {1e-14, 9.9e-15, 1.0, 1.0000001, NAN};
 static const double bp_fuzz_sp_swing[] = {0.0, 3.2, 3.2000001, 3.14159265358979, NAN};
 
+static const char *const bp_fuzz_motion[] = {"sine", "move", "record", "Move", "ramp", NULL};
+static const double bp_fuzz_sp_jerk[] = {0.0, 1e-300, 1e9, 1.0000001e9, NAN};
+
 static const bp_fuzz_param bp_fuzz_params[] = {
     {"beam.EI_Nm2", P_LOG, 1e-6, 1e12, NULL, bp_fuzz_sp_tiny},
     {"beam.length_m", P_LOG, 1e-4, 1e4, NULL, bp_fuzz_sp_tiny},
@@ -88,6 +91,12 @@ static const bp_fuzz_param bp_fuzz_params[] = {
     {"base.decay_1_s", P_LOG, 1e-3, 1e4, NULL, bp_fuzz_sp_tiny},
     {"base.duration_s", P_LOG, 1e-4, 1e6, NULL, NULL},     /* + on the output grid     */
     {"base.initial_state", P_ENUM, 0, 0, bp_fuzz_initial, NULL},
+    {"base.motion", P_ENUM, 0, 0, bp_fuzz_motion, NULL},      /* record: no file, refused */
+    {"base.move_distance_m", P_LIN, -1e4, 1e4, NULL, bp_fuzz_sp_tiny},
+    {"base.move_max_speed_m_s", P_LOG, 1e-4, 1e4, NULL, bp_fuzz_sp_tiny},
+    {"base.move_max_accel_m_s2", P_LOG, 1e-4, 1e6, NULL, bp_fuzz_sp_tiny},
+    {"base.move_max_jerk_m_s3", P_LOG, 1e-3, 1e9, NULL, bp_fuzz_sp_jerk},
+    {"base.move_start_s", P_LIN, 0, 1.1, NULL, NULL},         /* x t_end */
     {"model.flex_modes", P_INT, 1, 200, NULL, NULL},
     {"model.paper_nb", P_BOOL, 0, 1, NULL, NULL},
     {"model.swing_amplitude_rad", P_LIN, 0, 3.2, NULL, bp_fuzz_sp_swing},
@@ -177,7 +186,7 @@ static void bp_fuzz_value(bp_fuzz_bytes *b, const bp_fuzz_param *p, const bp_cas
         break;
     }
     /* numbers: keys with a range relative to the run bounds */
-    if (!strcmp(p->key, "output.dt_s")) {
+    if (!strcmp(p->key, "output.dt_s") || !strcmp(p->key, "base.move_start_s")) {
         bp_fuzz_num(buf, len, t_end * (lo + (hi - lo) * u), sf);
         return;
     }
