@@ -16,7 +16,10 @@ Sections:
   5  what the cable/axial mode count costs: steps and time against cable.modes (cable
      model, delayed Fig. 8) and axial.modes (axial model);
   6  sweep throughput: measured by scripts/bench_throughput.py, which bench.sh runs first
-     (its sweep.json feeds the target table here).
+     (its sweep.json feeds the target table here);
+  7  solver.method = erk and auto (scripts/peer/bench_erk.py): ERK in every SciPy
+     comparison at matched error, against its minimal ERKStep drivers (section 2), the auto
+     choice per case, and the erk/bdf crossover against the frequency, run length and rtol.
 
     /usr/bin/python3 scripts/peer/bench.py --bpsim build/bpsim --floors build/bench \
         --out out/bench [--reps 3] [--quick]
@@ -39,6 +42,7 @@ import numpy as np
 
 sys.dont_write_bytecode = True     # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_erk  # noqa: E402
 import common  # noqa: E402
 import coupled_fig8  # noqa: E402
 import delayed_fig8  # noqa: E402
@@ -179,6 +183,16 @@ def sec_floor(R, reps, have_coupled):
         jobs.append(("coupled Fig. 8 (spring), BDF+KLU", "cases/coupling-fig8.ini",
                      ["model.type=coupled", "solver.linear_solver=klu"], "floor_coupled",
                      ["--ls", "klu"], ("wL_m", "wL_m")))
+    # the explicit order-8 pair against its minimal ERKStep drivers (docs/solvers.md)
+    jobs += [("linear Fig. 4 (paper.ini), ERK order 8", "cases/paper.ini",
+              ["output.snapshots_s=", "solver.method=erk"], "floor_modal",
+              ["linear", "--method", "erk"], ("wL_m", "wL_m")),
+             ("delayed Fig. 8 (Dt = 1 ms), ERK order 8", "cases/coupling-fig8.ini",
+              ["solver.method=erk"], "floor_delayed", ["--method", "erk"], ("wL_m", "wL_m"))]
+    if have_coupled:
+        jobs.append(("coupled Fig. 8 (spring), ERK order 8", "cases/coupling-fig8.ini",
+                     ["model.type=coupled", "solver.method=erk"], "floor_coupled",
+                     ["--method", "erk"], ("wL_m", "wL_m")))
     for name, case, sets, prog, fargs, cols in jobs:
         tag = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
         csv = os.path.join(R.runs, f"floor-{tag}.csv")
@@ -360,9 +374,16 @@ def sec_scipy(R, reps, t_fig8, have_coupled, run_max_s):
             log(f"      {meth}: rtol {m['rtol']:.2e}, error wL {fmt_e(errs['wL'])}, "
                 f"{fmt_t(m['wall_s'])} = {m['wall_s'] / b['wall_time_s']:.1f}x bpsim")
         fastest = min((r for r in rows if r["matched"]), key=lambda r: r["wall_s"], default=None)
+        erk = bench_erk.matched(R, c, ref, target, atol_ratio, reps, run_max_s, match_tolerance,
+                                best, hist, interleaved)
+        log(f"      bpsim erk: " + (f"rtol {erk['matched']['rtol']:.2e}, error wL "
+                                     f"{fmt_e(erk['matched']['err'])}, "
+                                     f"{fmt_t(erk['matched']['wall_s'])}"
+                                     if erk.get("matched") else "error not reached")
+            + f"; auto ran {erk['auto_method']}")
         out.append({"name": c["name"], "ref_kind": c["ref_kind"], "bpsim": b, "adams": a,
                     "b_err": b_err, "a_err": a_err, "agree": agree, "rows": rows,
-                    "fastest": fastest, "labels": [lab for _, lab in c["cols"]]})
+                    "fastest": fastest, "labels": [lab for _, lab in c["cols"]], "erk": erk})
     return out
 
 
@@ -514,7 +535,7 @@ def machine_info(bpsim):
     return info
 
 
-def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8):
+def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8, s7=None):
     L = []
     w = L.append
     w("# bpsim benchmarks (`make bench`)\n")
@@ -650,6 +671,7 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
             w(f"| bpsim `solver.method = exact` | - | {fmt_t(ex['wall_time_s'])} | - | "
               + " | ".join("0 (reference)" for _ in labs)
               + f" | {ex['wall_time_s'] / b['wall_time_s']:.3f} |")
+        w(bench_erk.scipy_rows(c, labs, fmt_t, fmt_e))
         for r in c["rows"]:
             if r["matched"]:
                 w(f"| SciPy {r['method']} | {r['rtol']:.2e} | {fmt_t(r['wall_s'])} | {r['nfev']} | "
@@ -725,6 +747,7 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
     w("")
 
     # 6
+    w(bench_erk.report(s3, s2, s7, fmt_t, fmt_e, fmt_x))
     w("## 6. Sweep throughput\n")
     w("Measured by scripts/bench_throughput.py (section \"Sweep throughput (worker reuse on / "
       "off)\" below): points/s of a 1000-point linear kappa_o sweep, exact and CVODE, -j 1 "
@@ -805,7 +828,7 @@ def main():
         with open(os.path.join(args.out, "bench.json")) as f:
             j = json.load(f)
         md = report(args, j["info"], *[j[k] for k in ("s1", "s2", "s3", "s4", "s4b", "s5", "s6")],
-                    j["have_coupled"], j["have_sweep"], j["t_fig8"])
+                    j["have_coupled"], j["have_sweep"], j["t_fig8"], j.get("s7"))
         write_report(os.path.join(args.out, "bench.md"), md)
         return
     R = Runner(args.bpsim, args.floors, args.out)
@@ -829,6 +852,7 @@ def main():
     s4 = sec_scaling(R, args.reps, args.quick)
     s4b = sec_real_sizes(R, args.reps, have_coupled, t_fig8)
     s5 = sec_modecost(R, args.reps, t_fig8, args.quick)
+    s7 = bench_erk.sec_auto(R, args.reps, best, interleaved, log, fmt_t)
     info["busy_sweep"] = others_busy_cores()
     s6 = load_sweep(args.out) if have_sweep else None
     info["busy_end"] = others_busy_cores()
@@ -836,10 +860,10 @@ def main():
     info["load_end"] = os.getloadavg()
     with open(os.path.join(args.out, "bench.json"), "w") as f:
         json.dump({"info": info, "s1": s1, "s2": s2, "s3": s3, "s4": s4, "s4b": s4b, "s5": s5,
-                   "s6": s6, "have_coupled": have_coupled, "have_sweep": have_sweep,
+                   "s6": s6, "s7": s7, "have_coupled": have_coupled, "have_sweep": have_sweep,
                    "t_fig8": t_fig8}, f, default=lambda o: float(o) if isinstance(o, np.floating)
                   else str(o))
-    md = report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8)
+    md = report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8, s7)
     write_report(os.path.join(args.out, "bench.md"), md)
 
 

@@ -9,10 +9,12 @@
  *
  * No bpsim machinery (libbpsim only computes the lone-beam modes).  BDF + Newton with the
  * analytic Jacobian (dF/dd = (T/l) I + (k' - T/l) n n^T) in KLU or dense, same tolerances,
- * stop time t_end, CV_NORMAL to each output time.
+ * stop time t_end, CV_NORMAL to each output time; --method erk: ERKStep (Fehlberg 13-7-8,
+ * each output time a stop time, as bpsim's erk).
  *
- *   floor_coupled [--ls klu|dense] [--rtol R] [--atol A] [--t-end T] [--dt DT] [--flex N]
- *                 [--reps K] [--csv FILE]                                               */
+ *   floor_coupled [--ls klu|dense] [--method bdf|erk] [--rtol R] [--atol A] [--t-end T]
+ *                 [--dt DT] [--flex N] [--reps K] [--csv FILE]                          */
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -212,12 +214,13 @@ static void output(const prob *p, double t, const double *y, double *row)
 
 int main(int argc, char **argv)
 {
-    const char *ls = "klu", *csv = NULL;
+    const char *ls = "klu", *csv = NULL, *method = "bdf";
     double rtol = 1e-8, atol = 1e-12, tend = 20, dt = 0.01;
     int nf = 10, reps = 3;
     for (int i = 1; i + 1 < argc; i += 2) {
         const char *k = argv[i], *v = argv[i + 1];
         if (!strcmp(k, "--ls")) ls = v;
+        else if (!strcmp(k, "--method")) method = v;
         else if (!strcmp(k, "--rtol")) rtol = atof(v);
         else if (!strcmp(k, "--atol")) atol = atof(v);
         else if (!strcmp(k, "--t-end")) tend = atof(v);
@@ -251,6 +254,31 @@ int main(int argc, char **argv)
         }
         yv[2 * nf] = f0;
         yv[2 * nf + 2] = fd0;
+        if (!strcmp(method, "erk")) {     /* ERKStep, order 8, landing on every output */
+            void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
+            CK(ERKStepSetUserData(ark, &p));
+            CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
+            CK(ERKStepSetInterpolantDegree(ark, 3));
+            CK(ERKStepSStolerances(ark, rtol, atol));
+            CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+            output(&p, 0.0, yv, rows);
+            for (long io = 1; io < nout; ++io) {
+                double t;
+                CK(ERKStepSetStopTime(ark, io * dt));
+                CK(ERKStepEvolve(ark, io * dt, y, &t, ARK_NORMAL));
+                output(&p, io * dt, yv, rows + 3 * io);
+            }
+            double el = now() - t0;
+            ERKStepGetNumSteps(ark, &st_steps);
+            ERKStepGetNumRhsEvals(ark, &st_rhs);
+            st_setups = st_lrhs = 0;
+            ERKStepFree(&ark);
+            N_VDestroy(y);
+            SUNContext_Free(&ctx);
+            if (el < best)
+                best = el;
+            continue;
+        }
         void *cv = CVodeCreate(CV_BDF, ctx);
         CK(CVodeInit(cv, rhs, 0.0, y));
         CK(CVodeSetUserData(cv, &p));
@@ -298,10 +326,12 @@ int main(int argc, char **argv)
                     rows[3 * i + 2]);
         fclose(f);
     }
-    printf("{\"driver\": \"floor_coupled\", \"states\": %d, \"method\": \"bdf\", "
+    int erk = !strcmp(method, "erk");
+    printf("{\"driver\": \"floor_coupled\", \"states\": %d, \"method\": \"%s\", "
            "\"linear_solver\": \"%s\", \"rtol\": %g, \"atol\": %g, \"t_end_s\": %g, "
            "\"steps\": %ld, \"rhs_evals\": %ld, \"lin_setups\": %ld, \"reps\": %d, "
            "\"wall_time_s\": %.9g}\n",
-           N, ls, rtol, atol, tend, st_steps, st_rhs + st_lrhs, st_setups, reps, best);
+           N, erk ? "erk" : "bdf", erk ? "none" : ls, rtol, atol, tend, st_steps,
+           st_rhs + st_lrhs, st_setups, reps, best);
     return 0;
 }

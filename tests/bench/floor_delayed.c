@@ -16,8 +16,13 @@
  * the analytic Jacobian (block diagonals, dFc/dv in the cable rows, dP/dy in the flexural
  * rows when Dt = 0) in KLU or dense, same tolerances, stop time t_end.
  *
- *   floor_delayed [--ls klu|dense] [--rtol R] [--atol A] [--t-end T] [--dt DT] [--delay D]
- *                 [--flex N] [--cable M] [--reps K] [--csv FILE]                        */
+ * --method erk: ERKStep (Fehlberg 13-7-8, the cubic Hermite interpolant) with the same
+ * history, cap and breaking points, and every output time a stop as well (bpsim's erk
+ * lands on its outputs, docs/solvers.md).
+ *
+ *   floor_delayed [--ls klu|dense] [--method bdf|erk] [--rtol R] [--atol A] [--t-end T]
+ *                 [--dt DT] [--delay D] [--flex N] [--cable M] [--reps K] [--csv FILE]  */
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -319,14 +324,71 @@ static void output(const prob *p, double t, const double *y, double *row)
 
 #define CK(x) do { if ((x) < 0) { fprintf(stderr, "floor_delayed: %s failed\n", #x); exit(3); } } while (0)
 
+/* The ERK run: as the BDF one, one step at a time with the step capped at the delay, the
+ * history pushed from each step's end (slope from the interpolant), stops on the breaking
+ * points k Dt (k <= 5, re-init there) and on every output time. */
+static double run_erk(prob *p, SUNContext ctx, N_Vector y, N_Vector yd, double rtol,
+                      double atol, double tend, double dt, double delay, long nout,
+                      double *rows, long *steps, long *nrhs, long *reinits)
+{
+    int N = p->n;
+    double *yv = N_VGetArrayPointer(y), *ydv = N_VGetArrayPointer(yd);
+    void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
+    CK(ERKStepSetUserData(ark, p));
+    CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
+    CK(ERKStepSetInterpolantDegree(ark, 3));
+    CK(ERKStepSStolerances(ark, rtol, atol));
+    CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+    if (delay > 0)
+        CK(ERKStepSetMaxStep(ark, delay));
+    output(p, 0.0, yv, rows);
+    double z, zd;
+    rhs(0.0, y, yd, p);
+    dq_of(p, 0.0, yv, ydv, &z, &zd);
+    hist_push(p, 0.0, z, zd);
+    long io = 1;
+    int kb = 1;
+    double t = 0.0, tol = 1e-12 * tend;
+    *reinits = 0;
+    while (t < tend) {
+        double brk = (delay > 0 && kb <= 5 && kb * delay < tend) ? kb * delay : tend;
+        double stop = (io < nout && io * dt < brk - tol) ? io * dt : brk, tn;
+        CK(ERKStepSetStopTime(ark, stop));
+        CK(ERKStepEvolve(ark, stop, y, &tn, delay > 0 ? ARK_ONE_STEP : ARK_NORMAL));
+        if (delay > 0) {
+            N_Vector vd = N_VMake_Serial(N, ydv, ctx);
+            CK(ERKStepGetDky(ark, tn, 1, vd));
+            N_VDestroy(vd);
+            dq_of(p, tn, yv, ydv, &z, &zd);
+            hist_push(p, tn, z, zd);
+        }
+        for (; io < nout && io * dt <= tn + tol; ++io)
+            output(p, io * dt, yv, rows + 3 * io);
+        t = tn;
+        if (tn == brk && tn < tend) {
+            CK(ERKStepReInit(ark, rhs, tn, y));
+            ++*reinits;
+            ++kb;
+        }
+    }
+    long v = 0;
+    ERKStepGetNumSteps(ark, &v);
+    *steps = v;
+    ERKStepGetNumRhsEvals(ark, &v);
+    *nrhs = v;
+    ERKStepFree(&ark);
+    return 0.0;
+}
+
 int main(int argc, char **argv)
 {
-    const char *ls = "klu", *csv = NULL;
+    const char *ls = "klu", *csv = NULL, *method = "bdf";
     double rtol = 1e-8, atol = 1e-12, tend = 20, dt = 0.01, delay = 0.001;
     int nf = 10, nc = 25, reps = 3;
     for (int i = 1; i + 1 < argc; i += 2) {
         const char *k = argv[i], *v = argv[i + 1];
         if (!strcmp(k, "--ls")) ls = v;
+        else if (!strcmp(k, "--method")) method = v;
         else if (!strcmp(k, "--rtol")) rtol = atof(v);
         else if (!strcmp(k, "--atol")) atol = atof(v);
         else if (!strcmp(k, "--t-end")) tend = atof(v);
@@ -361,6 +423,18 @@ int main(int argc, char **argv)
         base(&p, 0.0, &f0, &fd0, NULL);
         for (int j = 0; j < nf; ++j)
             yv[2 * j + 1] = p.ntf[j] * fd0;           /* comoving */
+        if (!strcmp(method, "erk")) {
+            double el = run_erk(&p, ctx, y, yd, rtol, atol, tend, dt, delay, nout, rows,
+                                &st_steps, &st_rhs, &reinits);
+            st_setups = st_lrhs = 0;
+            el = now() - t0;
+            N_VDestroy(y);
+            N_VDestroy(yd);
+            SUNContext_Free(&ctx);
+            if (el < best)
+                best = el;
+            continue;
+        }
         void *cv = CVodeCreate(CV_BDF, ctx);
         CK(CVodeInit(cv, rhs, 0.0, y));
         CK(CVodeSetUserData(cv, &p));
@@ -445,11 +519,12 @@ int main(int argc, char **argv)
                     rows[3 * i + 2]);
         fclose(f);
     }
-    printf("{\"driver\": \"floor_delayed\", \"states\": %d, \"delay_s\": %g, \"method\": \"bdf\", "
+    int erk = !strcmp(method, "erk");
+    printf("{\"driver\": \"floor_delayed\", \"states\": %d, \"delay_s\": %g, \"method\": \"%s\", "
            "\"linear_solver\": \"%s\", \"rtol\": %g, \"atol\": %g, \"t_end_s\": %g, "
            "\"steps\": %ld, \"rhs_evals\": %ld, \"lin_setups\": %ld, \"reinits\": %ld, "
            "\"reps\": %d, \"wall_time_s\": %.9g}\n",
-           N, delay, ls, rtol, atol, tend, st_steps, st_rhs + st_lrhs, st_setups, reinits, reps,
-           best);
+           N, delay, erk ? "erk" : "bdf", erk ? "none" : ls, rtol, atol, tend, st_steps,
+           st_rhs + st_lrhs, st_setups, reinits, reps, best);
     return 0;
 }

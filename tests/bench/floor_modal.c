@@ -12,12 +12,15 @@
  *
  * Same settings as bpsim: BDF + Newton with the analytic Jacobian (3 entries per mode, the
  * same pattern) in a dense or KLU (AMD) solver, or Adams + fixed point; SStolerances;
- * stop time t_end; CV_NORMAL to each output time.  The timed loop is what bpsim's
+ * stop time t_end; CV_NORMAL to each output time.  --method erk: ARKODE ERKStep with the
+ * Fehlberg 13-7-8 table, the cubic Hermite interpolant, and each output time as the stop
+ * time (bpsim's erk lands on its outputs, docs/solvers.md).  The timed loop is what bpsim's
  * summary.json wall_time_s covers: CVODE set-up, the integration, the outputs.
  *
- *   floor_modal linear|cable [--ls dense|klu] [--method bdf|adams] [--rtol R] [--atol A]
+ *   floor_modal linear|cable [--ls dense|klu] [--method bdf|adams|erk] [--rtol R] [--atol A]
  *               [--t-end T] [--dt DT] [--modes N] [--reps K] [--csv FILE]
  * prints one JSON line (best loop time of K repetitions, CVODE statistics). */
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -225,6 +228,7 @@ int main(int argc, char **argv)
         return 3;
     }
     int N = 2 * n, adams = !strcmp(method, "adams"), klu = !strcmp(ls, "klu");
+    int erk = !strcmp(method, "erk");
     long nout = (long)floor(tend / dt + 1e-9) + 1;
     double *rows = malloc((size_t)nout * 4 * sizeof(double));
     double best = INFINITY;
@@ -240,6 +244,30 @@ int main(int argc, char **argv)
             load(&p, 0.0, &s0, &sd0);
             for (int j = 0; j < n; ++j)
                 yv[2 * j + 1] = p.nt[j] * sd0;
+        }
+        if (erk) {
+            void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
+            CK(ERKStepSetUserData(ark, &p));
+            CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
+            CK(ERKStepSetInterpolantDegree(ark, 3));
+            CK(ERKStepSStolerances(ark, rtol, atol));
+            CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+            output(&p, 0.0, yv, rows);
+            for (long i = 1; i < nout; ++i) {
+                double tout = i * dt, t;
+                CK(ERKStepSetStopTime(ark, tout));
+                CK(ERKStepEvolve(ark, tout, y, &t, ARK_NORMAL));
+                output(&p, tout, yv, rows + 4 * i);
+            }
+            double el = now() - t0;
+            ERKStepGetNumSteps(ark, &st_steps);
+            ERKStepGetNumRhsEvals(ark, &st_rhs);
+            ERKStepFree(&ark);
+            N_VDestroy(y);
+            SUNContext_Free(&ctx);
+            if (el < best)
+                best = el;
+            continue;
         }
         void *cv = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx);
         CK(CVodeInit(cv, rhs, 0.0, y));
@@ -302,7 +330,7 @@ int main(int argc, char **argv)
            "\"linear_solver\": \"%s\", \"rtol\": %g, \"atol\": %g, \"t_end_s\": %g, "
            "\"steps\": %ld, \"rhs_evals\": %ld, \"lin_setups\": %ld, \"jac_evals\": %ld, "
            "\"reps\": %d, \"wall_time_s\": %.9g}\n",
-           argv[1], N, method, adams ? "none" : ls, rtol, atol, tend, st_steps,
+           argv[1], N, method, adams || erk ? "none" : ls, rtol, atol, tend, st_steps,
            st_rhs + st_lrhs, st_setups, st_jac, reps, best);
     free(rows);
     return 0;
