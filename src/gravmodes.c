@@ -247,37 +247,57 @@ static void mode_series(const double *c, int N, double L, double *leg, int nleg)
         s3[k] *= 2.0 / L;
 }
 
-/* max |psi| on [0, L]: dense sampling, then Newton on psi' = 0 (dx = -psi'/psi'',
- * ds = 2 dx / L). */
-static double series_max_abs(const double *leg, int nleg, double L)
+/* max |psi_j| on [0, L] for every mode of m (series in m->leg, not yet scaled): dense
+ * sampling with one Legendre table per sample point shared by all modes, then Newton on
+ * psi_j' = 0 from each mode's best sample (dx = -psi'/psi'', ds = 2 dx / L). */
+static int all_max_abs(const bp_flexmodes *m, double L, double *best)
 {
-    int ns = 2 * nleg + 32, ib = 0;
-    double best = -1.0;
+    const int nleg = m->nleg, ns = 2 * nleg + 32;
+    double *P = malloc((size_t)nleg * sizeof(double));
+    int *ib = calloc((size_t)m->n, sizeof(int));
+    if (!P || !ib) {
+        free(P);
+        free(ib);
+        return -1;
+    }
+    for (int j = 0; j < m->n; ++j)
+        best[j] = -1.0;
     for (int i = 0; i <= ns; ++i) {
-        double v = fabs(series_eval(leg, nleg, -1.0 + 2.0 * i / ns));
-        if (v > best) {
-            best = v;
-            ib = i;
+        legendre_all(-1.0 + 2.0 * i / ns, nleg - 1, P);
+        for (int j = 0; j < m->n; ++j) {
+            const double *a = m->leg + (size_t)4 * j * nleg;
+            double v = 0.0;
+            for (int k = 0; k < nleg; ++k)
+                v += a[k] * P[k];
+            if (fabs(v) > best[j]) {
+                best[j] = fabs(v);
+                ib[j] = i;
+            }
         }
     }
-    if (ib == 0 || ib == ns)
-        return best;
-    const double *s1 = leg + nleg, *s2 = leg + 2 * nleg;
-    double s = -1.0 + 2.0 * ib / ns, h = 2.0 / ns;
-    for (int it = 0; it < 30; ++it) {
-        double d2 = series_eval(s2, nleg, s);
-        if (d2 == 0.0)
-            break;
-        double ds = -2.0 / L * series_eval(s1, nleg, s) / d2;
-        if (fabs(ds) > h)
-            break;
-        s += ds;
-        if (fabs(ds) < 1e-15)
-            break;
+    for (int j = 0; j < m->n; ++j) {
+        if (ib[j] == 0 || ib[j] == ns)
+            continue;
+        const double *leg = m->leg + (size_t)4 * j * nleg;
+        const double *s1 = leg + nleg, *s2 = leg + 2 * nleg;
+        double s = -1.0 + 2.0 * ib[j] / ns, h = 2.0 / ns;
+        for (int it = 0; it < 30; ++it) {
+            double d2 = series_eval(s2, nleg, s);
+            if (d2 == 0.0)
+                break;
+            double ds = -2.0 / L * series_eval(s1, nleg, s) / d2;
+            if (fabs(ds) > h)
+                break;
+            s += ds;
+            if (fabs(ds) < 1e-15)
+                break;
+        }
+        if (s >= -1.0 && s <= 1.0)
+            best[j] = fmax(best[j], fabs(series_eval(leg, nleg, s)));
     }
-    if (s >= -1.0 && s <= 1.0)
-        best = fmax(best, fabs(series_eval(leg, nleg, s)));
-    return best;
+    free(P);
+    free(ib);
+    return 0;
 }
 
 /* The n largest mu of M v = mu K v (the n lowest modes), vectors in Z (nt x n, column n-1
@@ -312,16 +332,16 @@ static int solve_lowest(const gm_system *S, int n, double *mu, double *Z)
     return rc;
 }
 
-/* Fill mode j of m from its Ritz vector v (scaled in place). */
-static int fill_mode(bp_flexmodes *m, const gm_system *S, int j, double *v)
+/* Fill mode j of m from its Ritz vector v (scaled in place; its series already in m->leg,
+ * max |psi_j| = maxabs). */
+static int fill_mode(bp_flexmodes *m, const gm_system *S, int j, double *v, double maxabs)
 {
     const bp_flex_params *p = &m->p;
     const double L = p->length_m, mb = p->mass_per_length_kg_m, EI = p->EI_Nm2;
     const int nt = S->nt, N = S->N;
     double lam = quad_form(S->K, v, nt) / quad_form(S->M, v, nt);
     double *leg = m->leg + (size_t)4 * j * m->nleg;
-    mode_series(v, N, L, leg, m->nleg);
-    double sf = 1.0 / series_max_abs(leg, m->nleg, L);
+    double sf = 1.0 / maxabs;
     if (series_eval(leg + 2 * m->nleg, m->nleg, -1.0) < 0.0)
         sf = -sf;                                  /* psi''(0) > 0, as the closed form */
     for (int i = 0; i < 4 * m->nleg; ++i)
@@ -383,7 +403,12 @@ int bp_gravmodes_create(const bp_flex_params *p, int n, int nbasis, bp_flexmodes
         rc = solve_lowest(&S, n, mu, Z);
     }
     for (int j = 0; !rc && j < n; ++j)
-        rc = fill_mode(m, &S, j, Z + (size_t)(n - 1 - j) * S.nt);
+        mode_series(Z + (size_t)(n - 1 - j) * S.nt, N, p->length_m,
+                    m->leg + (size_t)4 * j * m->nleg, m->nleg);
+    if (!rc)
+        rc = all_max_abs(m, p->length_m, mu);     /* mu is free again: reused for max|psi| */
+    for (int j = 0; !rc && j < n; ++j)
+        rc = fill_mode(m, &S, j, Z + (size_t)(n - 1 - j) * S.nt, mu[j]);
     gm_system_free(&S);
     free(mu);
     free(Z);

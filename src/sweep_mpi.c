@@ -6,6 +6,7 @@
  * need no shared file system (except for --keep-histories, which they write
  * themselves).  Rank 0 polls with MPI_Iprobe so that SIGINT / SIGTERM can stop it; it
  * then aborts the job, and every row received so far is stored for --resume. */
+#include "bpsim/blasthreads.h"
 #include "bpsim/sweep.h"
 
 #include <stdio.h>
@@ -72,6 +73,7 @@ static void on_stop(int sig) { bp_sweep_stop_signal = sig; }
 static int compute_rank(const bp_sweep_plan *p, const bp_sweep_opts *o)
 {
     bp_sweep_worker_memory();
+    bp_blas_single_thread();            /* small dense LAPACK calls: no BLAS threads */
     bp_sweep_cache *k = bp_sweep_cache_new();
     char *msg = malloc(BP_SWEEP_LINE_MAX + 4);
     char hist[1200];

@@ -9,6 +9,7 @@
  * replaced; a point queued behind it is handed out again.  SIGINT / SIGTERM / SIGHUP set
  * bp_sweep_stop_signal: the parent stops dispatching, terminates the workers and returns
  * 128 + signal; every finished point is already stored, so --resume loses nothing. */
+#include "bpsim/blasthreads.h"
 #include "bpsim/sweep.h"
 
 #include <errno.h>
@@ -168,6 +169,7 @@ static void worker_main(const bp_sweep_plan *p, const bp_sweep_opts *o, int task
 #endif
     if (getppid() != parent) _exit(0);
     bp_sweep_worker_memory();
+    bp_blas_single_thread();            /* small dense LAPACK calls: no BLAS threads */
     bp_sweep_cache *k = bp_sweep_cache_new();
     char *line = malloc(BP_SWEEP_LINE_MAX);
     char hist[1200], err[1024];
