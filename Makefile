@@ -122,10 +122,13 @@ $(BUILD)/obj $(BUILD)/obj/cli $(BUILD)/obj/support $(BUILD)/tests:
 run: deps
 	$(MAKE) --no-print-directory $(BIN)
 	$(BIN) run cases/paper.ini -o out/paper
+	$(BIN) run cases/paper-gravity.ini -o out/paper-gravity
 	$(BIN) run cases/lone-beam.ini -o out/lone-beam
 	$(BIN) modes cases/modes-fig2.ini -o out/modes-fig2
 	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 50 --modes 3 -o out/modes-fig3-mu50
 	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 5 --modes 3 -o out/modes-fig3-mu5
+	$(BIN) modes --kappa-o 0.05:10:400 --mu-r 50 --modes 3 --gravity hanging \
+	  -o out/modes-fig3-mu50-hanging
 	$(BIN) run cases/cable-fig7.ini -o out/cable-fig7
 	$(BIN) run cases/cable-fig7.ini --set cable.paper_projection=true -o out/cable-fig7-paper
 	$(BIN) run cases/axial-fig9.ini -o out/axial-fig9
@@ -138,6 +141,7 @@ run: deps
 	$(BIN) run cases/crane-move.ini -o out/crane-move
 	sh scripts/plot-motion.sh out/record out/crane-move
 	sh scripts/plot-all.sh out
+	sh scripts/plot-gravity.sh out
 
 check: deps
 	$(MAKE) --no-print-directory all
