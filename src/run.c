@@ -122,50 +122,96 @@ static int take_snapshot(const bp_case *c, bp_model *m, double t, const double *
     return 0;
 }
 
-/* Never write a non-finite number as a result: name the column and the time instead. */
-static int nonfinite_row(const bp_model *m, const double *row, double t, char *err,
-                         size_t errlen)
-{
-    for (int k = 0; k < m->ncols; ++k)
-        if (!isfinite(row[k])) {
-            snprintf(err, errlen, "%s is not finite at t = %g s (the case is numerically "
-                     "degenerate: check extreme parameter values)", m->cols[k], t);
-            return 1;
-        }
-    return 0;
-}
-
-/* The DDE path (delay models): the driver of dde.h steps one accepted step at a time,
- * fills the model's history, lands on the breaking points and hands back the state at
- * every event time. */
+/* What every path of the run loop shares: the case, the model, the events and the result
+ * being filled (docs/architecture.md, "A case from main to history.csv"). */
 typedef struct {
     const bp_case *c;
     bp_model *m;
     const event *ev;
-    long next;
-    double *row;
+    long n_ev;
+    double *y;                 /* the state (m->layout.n), starting at m->y0 */
+    double *row;               /* one history row (m->ncols)                 */
     bp_run_result *r;
-    int failed;
-} dde_ctx;
+    char *err;
+    size_t errlen;
+} run_ctx;
+
+/* The one emitter: event e reached at (t, y).  The state must be finite; an output event
+ * adds a history row, which must be finite too (never write a non-finite number as a
+ * result: name the column and the time instead); a snapshot event fills its column.
+ * Returns 0, 3 (message in err) or -1 (no memory). */
+static int emit_event(run_ctx *x, const event *e, double t, const double *y, char *err,
+                      size_t errlen)
+{
+    bp_model *m = x->m;
+    for (int k = 0; k < m->layout.n; ++k)
+        if (!isfinite(y[k])) {
+            snprintf(err, errlen, "the solution became non-finite at t = %g s (state "
+                     "%d); hint: check the case parameters or tighten solver.rtol", t, k);
+            return 3;
+        }
+    if (e->is_output) {
+        m->output(m, t, y, x->row);
+        for (int k = 0; k < m->ncols; ++k)
+            if (!isfinite(x->row[k])) {
+                snprintf(err, errlen, "%s is not finite at t = %g s (the case is "
+                         "numerically degenerate: check extreme parameter values)",
+                         m->cols[k], t);
+                return 3;
+            }
+        if (bp_table_add_row(&x->r->history, x->row))
+            return -1;
+    }
+    if (e->snapshot && m->shape && take_snapshot(x->c, m, t, y, e->snapshot, x->r))
+        return -1;
+    return 0;
+}
+
+/* The exact path: the model's closed-form state at every event time. */
+static int run_exact(run_ctx *x)
+{
+    bp_model *m = x->m;
+    if (!m->exact_state) {
+        snprintf(x->err, x->errlen, "solver.method = exact: model %s has no closed form",
+                 m->name);
+        return 2;
+    }
+    x->r->exact = 1;
+    x->r->method = BP_METHOD_EXACT;
+    x->r->stats.linear_solver = "none";
+    int nb = 0;
+    for (long i = 0; i < x->n_ev; ++i) {
+        double t = x->ev[i].t;
+        /* at a breakpoint the closed form already gives the post-break state */
+        if (m->exact_state(m, t, x->y)) {
+            snprintf(x->err, x->errlen, "exact solution not available for this case "
+                     "(resonant forcing or damping ratio >= 1): use solver.method = bdf");
+            return 3;
+        }
+        for (; nb < m->n_breaks && t >= m->breaks_s[nb]; ++nb)
+            if (m->at_break)   /* let the model switch its output formulas at t_s */
+                m->at_break(m, nb, m->breaks_s[nb], x->y);
+        int rc = emit_event(x, &x->ev[i], t, x->y, x->err, x->errlen);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* The DDE path (models with a delayed part): the driver of dde.h steps one accepted step
+ * at a time, fills the model's history, lands on the breaking points and hands back the
+ * state at every event time to the emitter. */
+typedef struct {
+    run_ctx *x;
+    long next;
+    int rc;                    /* the emitter's status, when it stopped the driver */
+    char err[512];             /* and its message (the driver writes its own in x->err) */
+} dde_emit;
 
 static int dde_output(double t, const double *y, void *user)
 {
-    dde_ctx *x = user;
-    const event *e = &x->ev[x->next++];
-    for (int k = 0; k < x->m->layout.n; ++k)
-        if (!isfinite(y[k]))
-            return x->failed = -2;
-    if (e->is_output) {
-        x->m->output(x->m, t, y, x->row);
-        for (int k = 0; k < x->m->ncols; ++k)
-            if (!isfinite(x->row[k]))
-                return x->failed = -2;
-        if (bp_table_add_row(&x->r->history, x->row))
-            return x->failed = -1;
-    }
-    if (e->snapshot && x->m->shape && take_snapshot(x->c, x->m, t, y, e->snapshot, x->r))
-        return x->failed = -1;
-    return 0;
+    dde_emit *d = user;
+    return d->rc = emit_event(d->x, &d->x->ev[d->next++], t, y, d->err, sizeof d->err);
 }
 
 static int dde_source(int k, double t, double *y, void *user)
@@ -174,24 +220,23 @@ static int dde_source(int k, double t, double *y, void *user)
     return m->at_break ? m->at_break(m, k, t, y) : 0;
 }
 
-static int run_dde(const bp_case *c, bp_model *m, const bp_solver_opts *opts, const event *ev,
-                   long n_ev, double *y, double *row, bp_run_result *r, char *err,
-                   size_t errlen)
+static int run_dde(run_ctx *x, const bp_solver_opts *opts)
 {
-    double *t_out = malloc((size_t)n_ev * sizeof(double));
+    bp_model *m = x->m;
+    double *t_out = malloc((size_t)x->n_ev * sizeof(double));
     if (!t_out)
         return -1;
-    for (long i = 0; i < n_ev; ++i)
-        t_out[i] = ev[i].t;
-    dde_ctx x = {.c = c, .m = m, .ev = ev, .row = row, .r = r};
+    for (long i = 0; i < x->n_ev; ++i)
+        t_out[i] = x->ev[i].t;
+    dde_emit de = {.x = x};
     const bp_model_delay *dl = m->delay;
     bp_dde d = {.ode = &m->ode, .hist = dl->hist, .store = dl->store, .store_user = m,
                 .n_delays = dl->n_delays, .delays_s = dl->delays_s,
                 .n_sources = m->n_breaks, .sources_s = m->breaks_s,
                 .at_source = dde_source, .source_user = m,
-                .output = dde_output, .output_user = &x,
+                .output = dde_output, .output_user = &de,
                 /* BDF (order <= 5) is served by the quintic history without the per-step
-                 * check against CVODE's dense output (make bench: 2.5x faster on the
+                 * check against CVODE's dense output (docs/bench.md: 2.5x faster on the
                  * Fig. 8 case, errors unchanged); Adams (order up to 12) keeps it.  ERK
                  * has no dense output of its own order to check against (docs/solvers.md) */
                 .hist_max_halvings = opts->method == BP_METHOD_ADAMS ? 0 : -1,
@@ -200,23 +245,112 @@ static int run_dde(const bp_case *c, bp_model *m, const bp_solver_opts *opts, co
                 .slope_from_dky = opts->method == BP_METHOD_ERK};
     bp_dde_stats st;
     memset(&st, 0, sizeof st);
-    int rc = bp_dde_integrate(&d, opts, 0.0, y, c->t_end_s, (int)n_ev, t_out, NULL, &st,
-                              err, errlen);
+    int rc = bp_dde_integrate(&d, opts, 0.0, x->y, x->c->t_end_s, (int)x->n_ev, t_out, NULL,
+                              &st, x->err, x->errlen);
     free(t_out);
-    r->stats = st.solver;
-    if (x.failed == -1)
-        return -1;
-    if (x.failed == -2) {
-        snprintf(err, errlen, "the solution became non-finite; hint: check the case "
-                 "parameters or tighten solver.rtol");
-        return 3;
+    x->r->stats = st.solver;
+    if (de.rc) {
+        snprintf(x->err, x->errlen, "%s", de.err);
+        return de.rc;
     }
     return rc ? 3 : 0;
 }
 
-int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen)
+/* Cross every breakpoint of the model at or before `target` (the ODE path): advance to
+ * it, let the model update itself there and restart the solver from the state reached. */
+static int cross_breaks(run_ctx *x, bp_solver *s, int *next_break, double *t, double target,
+                        double tiny)
 {
-    return bp_run_reuse(c, m, NULL, r, err, errlen);
+    bp_model *m = x->m;
+    while (*next_break < m->n_breaks && m->breaks_s[*next_break] <= target) {
+        double tb = m->breaks_s[*next_break];
+        /* a segment within round-off of zero is not integrated (CVODE would refuse it
+         * with CV_TOO_CLOSE): the state there is the state reached */
+        if (tb - *t > tiny && bp_solver_advance(s, tb, 0, t, x->y, x->err, x->errlen))
+            return 3;
+        *t = tb;
+        if (m->at_break && m->at_break(m, *next_break, tb, x->y)) {
+            snprintf(x->err, x->errlen, "model failed at breakpoint t = %g s", tb);
+            return 3;
+        }
+        bp_solver_reinit(s, tb, x->y);
+        ++*next_break;
+        bp_solver_set_stop(s, *next_break < m->n_breaks ? m->breaks_s[*next_break]
+                                                        : x->c->t_end_s);
+    }
+    return 0;
+}
+
+/* The ODE path (CVODE or ERKStep through solver.h): between events the solver's stop
+ * time is the next breakpoint (or t_end), so no step crosses a discontinuity. */
+static int run_ode(run_ctx *x, const bp_solver_opts *opts, bp_solver_slot *slot)
+{
+    bp_model *m = x->m;
+    bp_solver *s = NULL;
+    if (bp_solver_acquire(slot, &m->ode, opts, 0.0, x->y, &s, x->err, x->errlen))
+        return 3;
+    int next_break = 0, rc = 0;
+    double t = 0.0, tiny = 1e-12 * x->c->t_end_s;
+    bp_solver_set_stop(s, m->n_breaks ? m->breaks_s[0] : x->c->t_end_s);
+    for (long i = 0; i < x->n_ev && !rc; ++i) {
+        double target = x->ev[i].t;
+        if ((rc = cross_breaks(x, s, &next_break, &t, target, tiny)))
+            break;
+        if (target - t > tiny && bp_solver_advance(s, target, 0, &t, x->y, x->err, x->errlen)) {
+            rc = 3;
+            break;
+        }
+        t = fmax(t, target);
+        rc = emit_event(x, &x->ev[i], target, x->y, x->err, x->errlen);
+    }
+    bp_solver_get_stats(s, &x->r->stats);
+    bp_solver_release(slot, s, rc == 0);
+    return rc;
+}
+
+/* The integrator options of this run: the case's, with solver.method = auto resolved
+ * and the highest modal frequency for ERK's stability limit (methodpick.h). */
+static bp_solver_opts run_solver_opts(const bp_case *c, bp_model *m)
+{
+    bp_solver_opts opts = bp_solver_opts_from_case(c);
+    if (c->method == BP_METHOD_AUTO || c->method == BP_METHOD_ERK) {
+        bp_method_estimate me;
+        if (bp_method_estimate_run(c, m, &me) == 0) {
+            opts.omega_max_rad_s = me.omega_max_rad_s;
+            if (c->method == BP_METHOD_AUTO)
+                opts.method = me.choice;
+            else if (me.stiff)
+                bp_method_warn_stiff(&me);
+        } else if (c->method == BP_METHOD_AUTO) {
+            opts.method = BP_METHOD_BDF;   /* no estimate: the method that never fails it */
+        }
+    }
+    return opts;
+}
+
+/* The history and snapshot tables of a run, before its first event (snapshots.csv's
+ * x_m column: the stations along the beam, then the pendulum mass at lb + lc). */
+static int run_tables(const bp_case *c, const bp_model *m, bp_run_result *r)
+{
+    if (bp_table_init(&r->history, m->ncols, m->cols))
+        return -1;
+    if (!c->n_snapshots || !m->shape)
+        return 0;
+    if (snapshot_columns(c, &r->snapshots))
+        return -1;
+    double *zero = calloc((size_t)r->snapshots.ncols, sizeof(double));
+    if (!zero)
+        return -1;
+    for (int i = 0; i <= c->shape_points; ++i) {
+        zero[0] = i < c->shape_points ? c->length_m * i / (c->shape_points - 1)
+                                      : c->length_m + c->cable_length_m;
+        if (bp_table_add_row(&r->snapshots, zero)) {
+            free(zero);
+            return -1;
+        }
+    }
+    free(zero);
+    return 0;
 }
 
 static void add_warning(bp_run_result *r, const char *text)
@@ -246,153 +380,36 @@ static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
         add_warning(r, m->warning);
 }
 
+int bp_run(const bp_case *c, bp_model *m, bp_run_result *r, char *err, size_t errlen)
+{
+    return bp_run_reuse(c, m, NULL, r, err, errlen);
+}
+
 int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_result *r,
                  char *err, size_t errlen)
 {
     memset(r, 0, sizeof *r);
     add_warnings(c, m, r);
     double t_start = now_s();
-    int n = m->layout.n, rc = 0;
-    long n_ev = 0;
-    event *ev = build_events(c, &n_ev);
-    double *y = malloc((size_t)n * sizeof(double));
-    double *row = malloc((size_t)m->ncols * sizeof(double));
-    if (!ev || !y || !row || bp_table_init(&r->history, m->ncols, m->cols)) {
-        rc = -1;
-        goto done;
-    }
-    if (c->n_snapshots && m->shape) {
-        if (snapshot_columns(c, &r->snapshots)) { rc = -1; goto done; }
-        double *zero = calloc((size_t)r->snapshots.ncols, sizeof(double));
-        if (!zero) { rc = -1; goto done; }
-        for (int i = 0; i <= c->shape_points; ++i) {
-            zero[0] = i < c->shape_points ? c->length_m * i / (c->shape_points - 1)
-                                          : c->length_m + c->cable_length_m;
-            if (bp_table_add_row(&r->snapshots, zero)) { free(zero); rc = -1; goto done; }
-        }
-        free(zero);
-    }
-    memcpy(y, m->y0, (size_t)n * sizeof(double));
-
-    if (c->method == BP_METHOD_EXACT) {
-        if (!m->exact_state) {
-            snprintf(err, errlen, "solver.method = exact: model %s has no closed form", m->name);
-            rc = 2;
-            goto done;
-        }
-        r->exact = 1;
-        r->method = BP_METHOD_EXACT;
-        int nb = 0;
-        for (long i = 0; i < n_ev; ++i) {
-            /* at a breakpoint the closed form already gives the post-break state */
-            if (m->exact_state(m, ev[i].t, y)) {
-                snprintf(err, errlen, "exact solution not available for this case "
-                         "(resonant forcing or damping ratio >= 1): use solver.method = bdf");
-                rc = 3;
-                goto done;
-            }
-            for (; nb < m->n_breaks && ev[i].t >= m->breaks_s[nb]; ++nb)
-                if (m->at_break)   /* let the model switch its output formulas at t_s */
-                    m->at_break(m, nb, m->breaks_s[nb], y);
-            if (ev[i].is_output) {
-                m->output(m, ev[i].t, y, row);
-                if (nonfinite_row(m, row, ev[i].t, err, errlen)) { rc = 3; goto done; }
-                if (bp_table_add_row(&r->history, row)) { rc = -1; goto done; }
-            }
-            if (ev[i].snapshot && m->shape &&
-                take_snapshot(c, m, ev[i].t, y, ev[i].snapshot, r)) {
-                rc = -1;
-                goto done;
-            }
-        }
-        r->stats.linear_solver = "none";
-        goto done;
-    }
-
-    bp_solver_opts opts = bp_solver_opts_from_case(c);
-    if (c->method == BP_METHOD_AUTO || c->method == BP_METHOD_ERK) {
-        bp_method_estimate me;
-        if (bp_method_estimate_run(c, m, &me) == 0) {
-            opts.omega_max_rad_s = me.omega_max_rad_s;
-            if (c->method == BP_METHOD_AUTO)
-                opts.method = me.choice;
-            else if (me.stiff)
-                bp_method_warn_stiff(&me);
-        } else if (c->method == BP_METHOD_AUTO) {
-            opts.method = BP_METHOD_BDF;   /* no estimate: the method that never fails it */
+    run_ctx x = {.c = c, .m = m, .r = r, .err = err, .errlen = errlen};
+    x.ev = build_events(c, &x.n_ev);
+    x.y = malloc((size_t)m->layout.n * sizeof(double));
+    x.row = malloc((size_t)m->ncols * sizeof(double));
+    int rc = -1;
+    if (x.ev && x.y && x.row && run_tables(c, m, r) == 0) {
+        memcpy(x.y, m->y0, (size_t)m->layout.n * sizeof(double));
+        if (c->method == BP_METHOD_EXACT) {
+            rc = run_exact(&x);
+        } else {
+            bp_solver_opts opts = run_solver_opts(c, m);
+            r->method = opts.method;
+            rc = m->delay ? run_dde(&x, &opts) : run_ode(&x, &opts, slot);
         }
     }
-    r->method = opts.method;
-    if (m->delay) {
-        rc = run_dde(c, m, &opts, ev, n_ev, y, row, r, err, errlen);
-        goto done;
-    }
-    bp_solver *s = NULL;
-    if ((rc = bp_solver_acquire(slot, &m->ode, &opts, 0.0, y, &s, err, errlen))) {
-        rc = 3;
-        goto done;
-    }
-    int next_break = 0;
-    double t = 0.0, tiny = 1e-12 * c->t_end_s;
-    double stop = next_break < m->n_breaks ? m->breaks_s[next_break] : c->t_end_s;
-    bp_solver_set_stop(s, stop);
-    for (long i = 0; i < n_ev && !rc; ++i) {
-        double target = ev[i].t;
-        /* cross every breakpoint at or before the target */
-        while (next_break < m->n_breaks && m->breaks_s[next_break] <= target) {
-            double tb = m->breaks_s[next_break];
-            /* a segment within round-off of zero is not integrated (CVODE would refuse
-             * it with CV_TOO_CLOSE): the state there is the state reached */
-            if (tb - t > tiny && bp_solver_advance(s, tb, 0, &t, y, err, errlen)) {
-                rc = 3;
-                break;
-            }
-            t = tb;
-            if (m->at_break && m->at_break(m, next_break, tb, y)) {
-                snprintf(err, errlen, "model failed at breakpoint t = %g s", tb);
-                rc = 3;
-                break;
-            }
-            bp_solver_reinit(s, tb, y);
-            ++next_break;
-            stop = next_break < m->n_breaks ? m->breaks_s[next_break] : c->t_end_s;
-            bp_solver_set_stop(s, stop);
-        }
-        if (rc)
-            break;
-        if (target - t > tiny) {
-            if (bp_solver_advance(s, target, 0, &t, y, err, errlen)) {
-                rc = 3;
-                break;
-            }
-        }
-        t = fmax(t, target);
-        for (int k = 0; k < n; ++k)
-            if (!isfinite(y[k])) {
-                snprintf(err, errlen, "the solution became non-finite at t = %g s (state %d); "
-                         "hint: check the case parameters or tighten solver.rtol", t, k);
-                rc = 3;
-                break;
-            }
-        if (rc)
-            break;
-        if (ev[i].is_output) {
-            m->output(m, target, y, row);
-            if (nonfinite_row(m, row, target, err, errlen)) { rc = 3; break; }
-            if (bp_table_add_row(&r->history, row)) { rc = -1; break; }
-        }
-        if (ev[i].snapshot && m->shape && take_snapshot(c, m, target, y, ev[i].snapshot, r)) {
-            rc = -1;
-            break;
-        }
-    }
-    bp_solver_get_stats(s, &r->stats);
-    bp_solver_release(slot, s, rc == 0);
-done:
     r->wall_s = now_s() - t_start;
-    free(ev);
-    free(y);
-    free(row);
+    free((void *)x.ev);
+    free(x.y);
+    free(x.row);
     return rc;
 }
 

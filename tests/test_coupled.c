@@ -952,7 +952,9 @@ static void test_performance(void)
     printf("  Fig. 8 (a_b 0.1 m, spring, 10 modes, 20 s, rtol 1e-8): %.3f s, %ld steps, "
            "%ld RHS, %ld Jacobians (%s), max phi %.3f rad\n", r.wall_s, r.stats.steps,
            r.stats.rhs_evals, r.stats.jac_evals, r.stats.linear_solver, phi);
-    CHECK_ABS("Fig. 8 spring run time (s)", r.wall_s, 0.0, 1.0);
+    /* the time is information only: speed targets live in make bench (docs/bench.md),
+     * never in a timed unit test on a shared machine */
+    CHECK("Fig. 8 spring run completes with a finite swing", isfinite(phi) && phi > 0.0);
     bp_run_result_free(&r);
     bp_model_free(m);
 }
