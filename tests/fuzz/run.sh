@@ -147,8 +147,11 @@ for t in $targets; do
   else
     echo "fuzz: $t: fuzzing for $secs s (log: $B/$t.log)"
     # shellcheck disable=SC2086
+    # a unit slower than the default 10 s is reported only when it nears the timeout:
+    # on a loaded shared machine a 1 s input can take 12 s of wall time (the work budget
+    # of fuzz_run.c bounds the CPU, not the load)
     "$B/fuzz_$t" -max_total_time="$secs" -timeout="$timeout_s" -rss_limit_mb=2048 \
-      -max_len="$maxlen" $dict -artifact_prefix="$art/" -print_final_stats=1 \
+      -report_slow_units="$timeout_s" -max_len="$maxlen" $dict -artifact_prefix="$art/" -print_final_stats=1 \
       ${FUZZ_ARGS:-} "$corpus" $seeds > "$B/$t.log" 2>&1
   fi
   rc=$?
