@@ -38,7 +38,7 @@ LDLIBS   += -lsundials_cvode -lsundials_arkode -lsundials_nvecserial \
 
 # -- Debian packages the build, the tests and the plots need ----------------
 DEB_PKGS = libsundials-dev libsuitesparse-dev liblapacke-dev libopenblas-dev \
-           libinih-dev libcjson-dev gnuplot-nox parallel $(DEB_PKGS_MPI)
+           libinih-dev libcjson-dev gnuplot-nox parallel python3-numpy $(DEB_PKGS_MPI)
 
 # -- the version: written once, in the public header ---------------------------
 VERSION  := $(shell sed -n 's/^\#define BPSIM_VERSION "\(.*\)"/\1/p' include/bpsim/bpsim.h)

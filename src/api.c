@@ -20,6 +20,7 @@
 
 struct bpsim_case {
     char path[1024];
+    char name[256];         /* the path's basename without its extension (bp_case.name) */
     char *text;
     size_t len;
     int n_set;
@@ -94,6 +95,10 @@ static bpsim_status case_new(const char *path, const char *text, size_t len,
         return bp_api_fail(err, BPSIM_ERR_NOMEM, "out of memory");
     }
     snprintf(c->path, sizeof c->path, "%s", path);
+    const char *base = strrchr(path, '/');
+    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
+    char *dot = strrchr(c->name, '.');
+    if (dot && dot != c->name) *dot = 0;
     memcpy(c->text, text, len);
     c->text[len] = 0;
     c->len = len;
@@ -180,6 +185,7 @@ bpsim_status bpsim_case_copy(const bpsim_case *c, bpsim_case **out, bpsim_error 
         return bp_api_fail(err, BPSIM_ERR_NOMEM, "out of memory");
     }
     memcpy(d->path, c->path, sizeof d->path);
+    memcpy(d->name, c->name, sizeof d->name);
     memcpy(d->text, c->text, c->len + 1);
     d->len = c->len;
     for (; d->n_set < c->n_set; ++d->n_set)
@@ -193,13 +199,7 @@ bpsim_status bpsim_case_copy(const bpsim_case *c, bpsim_case **out, bpsim_error 
 
 const char *bpsim_case_path(const bpsim_case *c) { return c ? c->path : NULL; }
 
-const char *bpsim_case_name(const bpsim_case *c)
-{
-    if (!c)
-        return NULL;
-    const char *base = strrchr(c->path, '/');
-    return base ? base + 1 : c->path;
-}
+const char *bpsim_case_name(const bpsim_case *c) { return c ? c->name : NULL; }
 
 void bpsim_case_free(bpsim_case *c)
 {

@@ -152,7 +152,7 @@ static void test_string(void)
     bpsim_case *a = NULL, *b = load("cases/lone-beam.ini", NULL, 0);
     bpsim_error e;
     CHECK("case from a string", n > 0 && !bpsim_case_from_string(text, "lone.ini", &a, &e));
-    CHECK("string case named", a && !strcmp(bpsim_case_name(a), "lone.ini"));
+    CHECK("string case named", a && !strcmp(bpsim_case_name(a), "lone"));
     bpsim_result *ra = NULL, *rb = NULL;
     const char *shorter = "solver.t_end_s=2";
     CHECK("overrides", a && b && !bpsim_case_set(a, shorter, &e) && !bpsim_case_set(b, shorter, &e));

@@ -9,6 +9,8 @@
 #   - a C program built with `pkg-config --cflags --libs bpsim` against the installed
 #     header and shared library (and once against libbpsim.a with --static) writes the
 #     same history.csv, byte for byte, as the installed bpsim;
+#   - the installed Python module, run from there with its own library, writes the same
+#     history.csv as the installed bpsim;
 #   - make uninstall removes every file and link the install made and nothing else (a
 #     foreign file in bin/ and share/doc/ stays).
 set -u
@@ -66,6 +68,20 @@ mkdir -p figs/paper
     >/dev/null 2>&1
 sh "$E/libexec/bpsim/plot-all.sh" figs >"$D/plot.log" 2>&1
 check "installed plot-all.sh draws the Fig. 4 plot" '[ -s figs/paper/fig4_beam_pendulum.png ]'
+py=$(find "$E/lib" -path '*-packages/bpsim/__init__.py' | head -1)
+check "the Python module under lib/python*/dist-packages" '[ -n "$py" ]'
+case ${BPSIM_XCFLAGS:-} in   # a sanitized library needs its runtimes loaded first
+*-fsanitize=address*) pre="$(${CC:-cc} -print-file-name=libasan.so) $(${CC:-cc} -print-file-name=libubsan.so)" ;;
+*) pre= ;;
+esac
+env -u BPSIM_LIB LD_PRELOAD="$pre" ASAN_OPTIONS=detect_leaks=0 PYTHONDONTWRITEBYTECODE=1 \
+    PYTHONPATH="${py%/bpsim/__init__.py}" /usr/bin/python3 -c '
+import sys, bpsim
+assert bpsim.__file__.startswith(sys.argv[1]), bpsim.__file__
+bpsim.run(sys.argv[2], set={"solver.t_end_s": 2}).write("py")
+' "$E/lib" "$E/share/bpsim/cases/lone-beam.ini" >"$D/py.log" 2>&1
+check "the installed Python module (its own libbpsim.so) = the installed bpsim" \
+    'cmp -s py/history.csv cli/history.csv' || cat "$D/py.log"
 mv "$E" "$R"
 
 # a C program against the installed header and library

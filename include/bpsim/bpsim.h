@@ -3,10 +3,10 @@
  * This is the one installed header: the other headers under include/bpsim/ are the
  * library's internals and may change without notice.  Every function returns a named
  * status and writes its results through pointers; on failure it fills the caller's
- * bpsim_error (which may be NULL) with the message `bpsim` prints for the same input.
- * Nothing here exits the process or keeps global state: different cases may be loaded,
- * run and queried from different threads at the same time (one object must not be used
- * by two threads at once).  bpsim_sweep is the exception: it forks worker processes and
+ * bpsim_error (which may be NULL) with the message `bpsim` prints for the same input
+ * (after "bpsim CMD: ").  Nothing here exits the process or keeps global state:
+ * different cases may be loaded, run and queried from different threads at the same time
+ * (one object must not be used by two threads at once).  bpsim_sweep is the exception: it forks worker processes and
  * handles SIGINT / SIGTERM / SIGHUP while it runs, so call it from one thread. */
 #ifndef BPSIM_BPSIM_H
 #define BPSIM_BPSIM_H
@@ -33,7 +33,7 @@ typedef enum {
     BPSIM_ERR_USAGE = 6    /* the API was misused: NULL object, index out of range     */
 } bpsim_status;
 
-/* Where a failed call explains itself: message as `bpsim` prints it after "bpsim: ". */
+/* Where a failed call explains itself: the message `bpsim CMD` prints after "bpsim CMD: ". */
 typedef struct {
     bpsim_status status;
     char message[2048];
@@ -64,7 +64,8 @@ bpsim_status bpsim_case_from_string(const char *text, const char *name, bpsim_ca
 bpsim_status bpsim_case_set(bpsim_case *c, const char *assignment, bpsim_error *err);
 /* An independent copy (e.g. one per thread, each with its own overrides). */
 bpsim_status bpsim_case_copy(const bpsim_case *c, bpsim_case **out, bpsim_error *err);
-/* The case's name and path (as given to bpsim_case_load or bpsim_case_from_string). */
+/* The case's name (the basename of its path without the extension, as in summary.json's
+ * case_name and bpsim run's default out/<name>) and its path (as given). */
 const char *bpsim_case_name(const bpsim_case *c);
 const char *bpsim_case_path(const bpsim_case *c);
 void bpsim_case_free(bpsim_case *c);
