@@ -79,7 +79,7 @@ endif
         install uninstall
 # an LD_PRELOAD library that makes large allocations fail (out-of-memory tests)
 FAILALLOC = $(BUILD)/tests/failalloc.so
-all: $(BIN) $(SO) $(TEST_BIN) $(FAILALLOC)
+all: $(BIN) $(SO) $(BUILD)/bpsim.1 $(TEST_BIN) $(FAILALLOC)
 
 # Quality-gate tools (make valgrind, make fuzz), installed by those targets when missing.
 DEB_PKGS_QA = valgrind clang libclang-rt-14-dev
@@ -110,6 +110,9 @@ $(SO): $(LIB_OBJ) src/libbpsim.map
 	ln -sf $(SONAME) $(BUILD)/libbpsim.so
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(CFLAGS) $(CLI_OBJ) $(LIB) $(LDLIBS) -o $@
+# the manual page, generated from the tables of bpsim help and bpsim keys (tests/test_man.sh)
+$(BUILD)/bpsim.1: $(BIN)
+	$(BIN) help --man > $@.tmp && mv $@.tmp $@
 $(BUILD)/tests/%: tests/%.c $(LIB) $(SUP_OBJ) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(DEPFLAGS) -MF $@.d -MT $@ -Itests $(CFLAGS) $< $(SUP_OBJ) $(LIB) \
 	  $(LDLIBS) -o $@
@@ -191,7 +194,7 @@ valgrind: deps-qa
 # the files the install listed in share/bpsim/install-manifest.txt.
 PREFIX  ?= /usr/local
 DESTDIR ?=
-install: $(BIN) $(LIB) $(SO)
+install: $(BIN) $(LIB) $(SO) $(BUILD)/bpsim.1
 	BUILD=$(BUILD) VERSION=$(VERSION) SONAME=$(SONAME) LDLIBS="$(LDLIBS)" \
 	  sh scripts/install.sh install "$(DESTDIR)" "$(PREFIX)"
 uninstall:

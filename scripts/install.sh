@@ -52,7 +52,7 @@ EOF
 do_install() {
     B=${BUILD:-build}
     case $B in /*) ;; *) B=$here/$B;; esac
-    for f in "$B/bpsim" "$B/libbpsim.a" "$B/libbpsim.so.$VERSION"; do
+    for f in "$B/bpsim" "$B/bpsim.1" "$B/libbpsim.a" "$B/libbpsim.so.$VERSION"; do
         [ -f "$f" ] || { echo "install.sh: $f is missing (run make first)" >&2; exit 2; }
     done
     mkdir -p "$root/share/bpsim"
@@ -62,7 +62,7 @@ do_install() {
     for c in "$here"/cases/*.ini; do put 644 "$c" "share/bpsim/cases/${c##*/}"; done
     put 644 "$here/README.md" share/doc/bpsim/README.md
     for d in "$here"/docs/*.md; do put 644 "$d" "share/doc/bpsim/${d##*/}"; done
-    [ -f "$B/bpsim.1" ] && put 644 "$B/bpsim.1" share/man/man1/bpsim.1
+    put 644 "$B/bpsim.1" share/man/man1/bpsim.1
     put 755 "$B/libbpsim.so.$VERSION" "lib/libbpsim.so.$VERSION"
     link "libbpsim.so.$VERSION" "lib/$SONAME"
     link "$SONAME" lib/libbpsim.so

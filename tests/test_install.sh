@@ -38,6 +38,7 @@ M=$(sed -n 's/^#define BPSIM_VERSION_MAJOR \([0-9]*\)/\1/p' "$here/include/bpsim
 check "bin/bpsim" '[ -x "$R/bin/bpsim" ]'
 check "plot scripts in libexec/bpsim" '[ -f "$R/libexec/bpsim/plot-converge.sh" ] && [ -f "$R/libexec/bpsim/plot-all.sh" ]'
 check "shipped cases" '[ "$(ls "$R/share/bpsim/cases" | wc -l)" = "$(ls "$here"/cases/*.ini | wc -l)" ]'
+check "the manual page bpsim(1)" 'MANWIDTH=80 man -l "$R/share/man/man1/bpsim.1" 2>/dev/null | grep -q "bpsim help"'
 check "docs" '[ -f "$R/share/doc/bpsim/README.md" ] && [ -f "$R/share/doc/bpsim/batch.md" ]'
 check "lib/libbpsim.so.$V, SONAME libbpsim.so.$M" \
     'readelf -d "$R/lib/libbpsim.so.$V" | grep -q "SONAME.*\[libbpsim.so.$M\]"'

@@ -156,6 +156,15 @@ def test_errors(tmp):
               e.code == 3 and str(e).startswith("cases/paper.ini: "), str(e))
 
 
+def test_warnings(tmp):
+    """A run's caveats: the CLI's warning lines are Result.warnings."""
+    p = cli("run", "cases/paper.ini", "--set", "solver.t_end_s=1", "-o", os.path.join(tmp, "w"))
+    lines = [l for l in p.stderr.splitlines() if ": warning: " in l]
+    r = bpsim.run("cases/paper.ini", set={"solver.t_end_s": 1})
+    check("warnings = the CLI's (%d)" % len(lines), len(lines) > 0 and lines == [
+        "bpsim run: cases/paper.ini: warning: " + w for w in r.warnings], str(r.warnings))
+
+
 def test_misc():
     r = bpsim.run("cases/cable-fig7.ini", set={"solver.t_end_s": 0.2})
     check("units", r.units["t_s"] == "s" and r.units["uc_tip_acc_m_s2"] == "m/s^2" and
@@ -197,6 +206,7 @@ def main():
         test_cases(tmp)
         test_sweep(tmp)
         test_errors(tmp)
+        test_warnings(tmp)
         test_misc()
     print("test_python: %s" % ("all passed" if not failed else "%d FAILED" % failed))
     return 1 if failed else 0

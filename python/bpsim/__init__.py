@@ -101,6 +101,8 @@ _SIGS = {
     "bpsim_result_history": (_P, [_P]),
     "bpsim_result_snapshots": (_P, [_P]),
     "bpsim_result_model": (_S, [_P]),
+    "bpsim_result_warnings": (_I, [_P]),
+    "bpsim_result_warning": (_S, [_P, _I]),
     "bpsim_result_peak": (_I, [_P, _I, ctypes.POINTER(_D), ctypes.POINTER(_D)]),
     "bpsim_result_stats": (_I, [_P, ctypes.POINTER(_Stats)]),
     "bpsim_result_write": (_I, [_P, _S, _E]),
@@ -269,13 +271,16 @@ class Table:
 
 class Result(Table):
     """A run: the history columns (a Table), .snapshots (a Table), .peaks {column:
-    (max |value|, t_s)}, .stats (the integrator's counts), .model; .write(dir)."""
+    (max |value|, t_s)}, .stats (the integrator's counts), .model, .warnings (the
+    caveats bpsim run prints); .write(dir)."""
 
     def __init__(self, h, case):
         hist = Table._from_c(_lib.bpsim_result_history(h))
         super().__init__(hist.names, hist.columns, hist.units)
         self.snapshots = Table._from_c(_lib.bpsim_result_snapshots(h))
         self.model = _lib.bpsim_result_model(h).decode()
+        self.warnings = [_lib.bpsim_result_warning(h, i).decode()
+                         for i in range(_lib.bpsim_result_warnings(h))]
         self.peaks = {}
         for j, n in enumerate(self.names[1:], start=1):
             v, t = _D(), _D()

@@ -5,8 +5,8 @@
 Sweeps the beam stiffness kappa_o of the paper case (cases/stiffness-sweep.ini) over N
 log-spaced values for mu_r = 50 and 5 on bpsim's worker pool, finds the stiffness of the
 deepest energy exchange (the smallest wL envelope dip ratio, docs/batch.md), runs that
-case and a stiffer beam again for their histories, and writes OUT/stiffness.csv, OUT/histories.csv
-and OUT/stiffness.png (gnuplot).
+case and a stiffer beam again for their histories, and writes OUT/stiffness_mu{50,5}.csv,
+OUT/histories.csv and OUT/stiffness.png (gnuplot).
 """
 import os
 import subprocess
@@ -48,10 +48,13 @@ def study(out, n):
     return k_best
 
 
-def plot(out, k_best):
-    script = """
+# The gnuplot script takes the directory and the stiffness as arguments (gnuplot -c): no
+# path is ever pasted into its text.
+PLOT = """
+dir = ARG1
+k = real(ARG2)
 set terminal pngcairo size 1100,800 font ",10" noenhanced
-set output "{o}/stiffness.png"
+set output dir."/stiffness.png"
 set datafile separator ","
 set multiplot layout 2,1
 set title "envelope dip ratio of wL against kappa_o (1: no exchange)"
@@ -59,18 +62,24 @@ set logscale x
 set xlabel "kappa_o"
 set ylabel "min E(t) / max E"
 set grid
-plot "{o}/stiffness_mu50.csv" every ::1 using 1:2 with linespoints pt 7 ps 0.5 title "mu_r = 50", \\
-     "{o}/stiffness_mu5.csv" every ::1 using 1:2 with linespoints pt 7 ps 0.5 title "mu_r = 5"
+plot dir."/stiffness_mu50.csv" every ::1 using 1:2 with linespoints pt 7 ps 0.5 title "mu_r = 50", \\
+     dir."/stiffness_mu5.csv" every ::1 using 1:2 with linespoints pt 7 ps 0.5 title "mu_r = 5"
 unset logscale x
-set title sprintf("tip displacement wL(t): kappa_o = %.3f (deepest exchange) and 0.5 (stiffer)", {k})
+set title sprintf("tip displacement wL(t): kappa_o = %.3f (deepest exchange) and 0.5 (stiffer)", k)
 set xlabel "t (s)"
 set ylabel "displacement (m)"
-plot "{o}/histories.csv" every ::1 using 1:2 with lines title "wL, deepest exchange", \\
-     "{o}/histories.csv" every ::1 using 1:3 with lines title "yp (pendulum mass)", \\
-     "{o}/histories.csv" every ::1 using 1:4 with lines title "wL, kappa_o = 0.5"
+plot dir."/histories.csv" every ::1 using 1:2 with lines title "wL, deepest exchange", \\
+     dir."/histories.csv" every ::1 using 1:3 with lines title "yp (pendulum mass)", \\
+     dir."/histories.csv" every ::1 using 1:4 with lines title "wL, kappa_o = 0.5"
 unset multiplot
-""".format(o=out, k=k_best)
-    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+"""
+
+
+def plot(out, k_best):
+    script = os.path.join(out, "stiffness.gp")
+    with open(script, "w") as f:
+        f.write(PLOT)
+    subprocess.run(["gnuplot", "-c", script, out, repr(k_best)], check=True)
     print("-> %s/stiffness.png" % out)
 
 

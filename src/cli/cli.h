@@ -114,13 +114,16 @@ int cli_parse(const cli_command *cmd, int argc, char **argv, void *args, int *np
 void cli_print_help(const cli_command *cmd, FILE *out);
 /* `bpsim help`: every subcommand's synopsis and summary. */
 void cli_print_overview(FILE *out);
+/* `bpsim help --man`: the manual page bpsim(1) in roff (man.c).  Returns 0, or -1 when
+ * it could not be written. */
+int cli_print_man(FILE *out);
 
 /* The registry (main.c): every subcommand, NULL-terminated. */
 extern const cli_command *const cli_commands[];
 
 /* The subcommands (one file each). */
 extern const cli_command cli_cmd_run, cli_cmd_modes, cli_cmd_compare, cli_cmd_sweep,
-    cli_cmd_merge, cli_cmd_converge, cli_cmd_keys;
+    cli_cmd_merge, cli_cmd_converge, cli_cmd_keys, cli_cmd_version;
 
 /* --- helpers shared by the subcommands ------------------------------------------ */
 

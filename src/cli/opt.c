@@ -243,6 +243,8 @@ static void print_synopsis(const cli_command *cmd, FILE *out, const char *first,
                            const char *rest)
 {
     const char *p = cmd->synopsis;
+    if (!*p)                          /* a command without arguments */
+        fprintf(out, "%sbpsim %s\n", first, cmd->name);
     for (int k = 0; *p; ++k) {
         const char *nl = strchr(p, '\n');
         int len = nl ? (int)(nl - p) : (int)strlen(p);
@@ -304,7 +306,8 @@ void cli_print_overview(FILE *out)
         print_synopsis(*c, out, "  ", "  ");
         print_indented(out, (*c)->summary, 6);
     }
-    fprintf(out, "  help\n      this overview\n\n"
+    fprintf(out, "  bpsim help [CMD | --man]\n      this overview, one command's help (as bpsim CMD "
+            "--help), or the manual page\n      bpsim(1) in roff\n\n"
             "exit status: 0 ok, 2 bad input, 3 solver failure, 4 output not written,\n"
             "5 out of memory, 128+N ended by signal N\n");
 }

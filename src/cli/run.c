@@ -1,10 +1,10 @@
 /* run.c - `bpsim run CASE`: integrate the case's model and write history.csv,
- * snapshots.csv and summary.json (docs/cli.md).  A failed run writes nothing: the outputs
- * are committed by rename only after success. */
+ * snapshots.csv and summary.json (docs/cli.md), as a client of the public interface
+ * (bpsim.h).  A failed run writes nothing: the outputs are committed by rename only after
+ * success. */
 #include <stdio.h>
 
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "bpsim/bpsim.h"
 #include "cli/cli.h"
 
 typedef struct {
@@ -20,46 +20,68 @@ static const cli_opt run_opts[] = {
     CLI_END
 };
 
+/* The case file and its overrides through the public interface (bpsim.h), whose
+ * messages are this command's. */
+static int load(const char *path, const run_args *a, bpsim_case **c)
+{
+    bpsim_error e;
+    if (bpsim_case_load(path, c, &e))
+        goto fail;
+    for (int i = 0; i < a->n_set; ++i)
+        if (bpsim_case_set(*c, a->set[i], &e)) {
+            bpsim_case_free(*c);
+            goto fail;
+        }
+    return 0;
+fail:
+    fprintf(stderr, "bpsim run: %s\n", e.message);
+    return cli_exit(e.status == BPSIM_ERR_NOMEM ? -1 : (int)e.status);
+}
+
+/* the run's caveats (dropped snapshots, the model's own), each once */
+static void print_warnings(const bpsim_case *c, const bpsim_result *r)
+{
+    for (int i = 0; i < bpsim_result_warnings(r); ++i)
+        fprintf(stderr, "bpsim run: %s: warning: %s\n", bpsim_case_path(c),
+                bpsim_result_warning(r, i));
+}
+
 static int run_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
+    (void)cmd;
     (void)npos;
     const run_args *a = args;
-    bp_case c;
-    int rc = cli_load_case(cmd->name, pos[0], a->n_set, a->set, 0, &c);
+    bpsim_case *c = NULL;
+    int rc = load(pos[0], a, &c);
     if (rc)
         return rc;
-    char dir[1100], err[1024] = "";
+    char dir[1100];
     if (a->out_dir)
         snprintf(dir, sizeof dir, "%s", a->out_dir);
     else
-        snprintf(dir, sizeof dir, "out/%s", c.name);
-    bp_model *m = NULL;
-    rc = bp_model_create(&c, &m, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "bpsim run: %s: %s\n", c.path, rc < 0 ? "out of memory" : err);
-        return rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_BADINPUT;
-    }
-    bp_run_result r;
-    rc = bp_run(&c, m, &r, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "bpsim run: %s: %s\nbpsim run: no output written\n", c.path,
-                rc < 0 ? "out of memory" : err);
-        bp_run_result_free(&r);
-        bp_model_free(m);
-        return rc == 2 ? CLI_EXIT_BADINPUT : rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_SOLVER;
-    }
-    for (int i = 0; i < r.n_warnings; ++i)
-        fprintf(stderr, "bpsim run: %s: warning: %s\n", c.path, r.warnings[i]);
-    if (bp_run_write(&c, m, &r, dir, err, sizeof err)) {
-        fprintf(stderr, "bpsim run: %s\nbpsim run: no output written\n", err);
-        rc = CLI_EXIT_IO;
+        snprintf(dir, sizeof dir, "out/%s", bpsim_case_name(c));
+    bpsim_result *r = NULL;
+    bpsim_error e;
+    bpsim_stats st;
+    if (bpsim_run(c, &r, &e)) {
+        /* a case refused as a whole writes nothing to begin with */
+        fprintf(stderr, "bpsim run: %s\n%s", e.message,
+                e.status == BPSIM_ERR_INPUT ? "" : "bpsim run: no output written\n");
+        rc = cli_exit(e.status == BPSIM_ERR_NOMEM ? -1 : (int)e.status);
     } else {
-        printf("bpsim: %s (%s model, %d states, %s) -> %s/  [%ld steps, %.3f s]\n", c.name,
-               m->name, m->layout.n, r.exact ? "exact" : bp_method_name(c.method), dir,
-               r.stats.steps, r.wall_s);
+        print_warnings(c, r);
+        if (bpsim_result_write(r, dir, &e)) {
+            fprintf(stderr, "bpsim run: %s\nbpsim run: no output written\n", e.message);
+            rc = CLI_EXIT_IO;
+        } else {
+            bpsim_result_stats(r, &st);
+            printf("bpsim: %s (%s model, %d states, %s) -> %s/  [%ld steps, %.3f s]\n",
+                   bpsim_case_name(c), bpsim_result_model(r), st.states, st.method, dir,
+                   st.steps, st.wall_s);
+        }
     }
-    bp_run_result_free(&r);
-    bp_model_free(m);
+    bpsim_result_free(r);
+    bpsim_case_free(c);
     return rc;
 }
 
