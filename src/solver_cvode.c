@@ -8,6 +8,8 @@
  * (AMD ordering, whole pattern rewritten on every call, docs/models.md §8). */
 #include "bpsim/steptype.h"
 
+#include "sunutil.h"
+
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <math.h>
@@ -48,24 +50,14 @@ typedef struct {
     long max_steps;
 } cv_solver;
 
-/* CVodeGetReturnFlagName returns a malloc'ed string: copy it and free it. */
 static void flag_name(int flag, char *buf, size_t len)
 {
-    char *name = CVodeGetReturnFlagName(flag);
-    snprintf(buf, len, "%s", name ? name : "unknown flag");
-    free(name);
+    bp_sun_flag_name(CVodeGetReturnFlagName, flag, buf, len);
 }
 
 static int check_flag(int flag, const char *call, char *err, size_t errlen)
 {
-    if (flag >= 0)
-        return 0;
-    if (err) {
-        char name[64];
-        flag_name(flag, name, sizeof name);
-        snprintf(err, errlen, "%s failed: %s", call, name);
-    }
-    return flag;
+    return bp_sun_check_flag(CVodeGetReturnFlagName, flag, call, err, errlen);
 }
 
 static int check_ptr(const void *p, const char *call, char *err, size_t errlen)
@@ -75,13 +67,6 @@ static int check_ptr(const void *p, const char *call, char *err, size_t errlen)
     if (err)
         snprintf(err, errlen, "%s returned NULL (out of memory?)", call);
     return -1;
-}
-
-/* Keep CVODE's own messages off stderr: bpsim reports failures itself, with a hint. */
-static void quiet_errors(int code, const char *module, const char *function, char *msg,
-                         void *user)
-{
-    (void)code; (void)module; (void)function; (void)msg; (void)user;
 }
 
 /* A non-finite derivative is reported to CVODE as an unrecoverable RHS failure.  BDF with
@@ -105,14 +90,13 @@ static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user)
     int rc = s->ode.rhs(t, N_VGetArrayPointer(y), yd, s->ode.user);
     if (rc)
         return rc;
-    for (int i = 0; i < s->ode.n; ++i)
-        if (!isfinite(yd[i])) {
-            if (s->nonfinite_count++ == 0 || t < s->nonfinite_t0_s)
-                s->nonfinite_t0_s = t;
-            if (s->nonfinite_count >= BP_NONFINITE_TRIP)
-                s->poisoned = 1;
-            return -1;
-        }
+    if (bp_sun_any_nonfinite(yd, s->ode.n)) {
+        if (s->nonfinite_count++ == 0 || t < s->nonfinite_t0_s)
+            s->nonfinite_t0_s = t;
+        if (s->nonfinite_count >= BP_NONFINITE_TRIP)
+            s->poisoned = 1;
+        return -1;
+    }
     if (s->nonfinite_count && t >= s->nonfinite_t0_s)
         s->nonfinite_count = 0;
     return 0;
@@ -178,7 +162,7 @@ static int cv_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
     s->cvode = CVodeCreate(s->adams ? CV_ADAMS : CV_BDF, s->ctx);
     if ((rc = check_ptr(s->cvode, "CVodeCreate", err, errlen)))
         goto fail;
-    if ((rc = check_flag(CVodeSetErrHandlerFn(s->cvode, quiet_errors, NULL),
+    if ((rc = check_flag(CVodeSetErrHandlerFn(s->cvode, bp_sun_quiet_errors, NULL),
                          "CVodeSetErrHandlerFn", err, errlen)))
         goto fail;
     if ((rc = check_flag(CVodeInit(s->cvode, rhs_adapter, t0, s->y), "CVodeInit", err,

@@ -12,6 +12,8 @@
  * values and slopes, as with CVODE. */
 #include "bpsim/steptype.h"
 
+#include "sunutil.h"
+
 #include <arkode/arkode.h>
 #include <arkode/arkode_erkstep.h>
 #include <complex.h>
@@ -57,28 +59,12 @@ static int table_of(int order, ARKODE_ERKTableID *id)
 
 static void flag_name(int flag, char *buf, size_t len)
 {
-    char *name = ERKStepGetReturnFlagName(flag);
-    snprintf(buf, len, "%s", name ? name : "unknown flag");
-    free(name);
+    bp_sun_flag_name(ERKStepGetReturnFlagName, flag, buf, len);
 }
 
 static int check_flag(int flag, const char *call, char *err, size_t errlen)
 {
-    if (flag >= 0)
-        return 0;
-    if (err) {
-        char name[64];
-        flag_name(flag, name, sizeof name);
-        snprintf(err, errlen, "%s failed: %s", call, name);
-    }
-    return flag;
-}
-
-/* Keep ARKODE's own messages off stderr: bpsim reports failures itself, with a hint. */
-static void quiet_errors(int code, const char *module, const char *function, char *msg,
-                         void *user)
-{
-    (void)code; (void)module; (void)function; (void)msg; (void)user;
+    return bp_sun_check_flag(ERKStepGetReturnFlagName, flag, call, err, errlen);
 }
 
 /* A non-finite derivative ends the integration at once (an unrecoverable RHS failure,
@@ -90,12 +76,11 @@ static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user)
     int rc = s->ode.rhs(t, N_VGetArrayPointer(y), yd, s->ode.user);
     if (rc)
         return rc;
-    for (int i = 0; i < s->ode.n; ++i)
-        if (!isfinite(yd[i])) {
-            if (s->nonfinite++ == 0 || t < s->nonfinite_t0_s)
-                s->nonfinite_t0_s = t;
-            return -1;
-        }
+    if (bp_sun_any_nonfinite(yd, s->ode.n)) {
+        if (s->nonfinite++ == 0 || t < s->nonfinite_t0_s)
+            s->nonfinite_t0_s = t;
+        return -1;
+    }
     return 0;
 }
 
@@ -184,7 +169,7 @@ static int erk_create(const bp_ode *ode, const bp_solver_opts *o, double t0, con
         snprintf(err, errlen, "ERKStepCreate returned NULL (out of memory?)");
         goto fail;
     }
-    if ((rc = check_flag(ERKStepSetErrHandlerFn(s->ark, quiet_errors, NULL),
+    if ((rc = check_flag(ERKStepSetErrHandlerFn(s->ark, bp_sun_quiet_errors, NULL),
                          "ERKStepSetErrHandlerFn", err, errlen)) ||
         (rc = check_flag(ERKStepSetUserData(s->ark, s), "ERKStepSetUserData", err, errlen)) ||
         /* the cubic Hermite on (y, f) at both ends of the step: the end slope is f at the
