@@ -752,15 +752,9 @@ static int fail(bp_model *m, int rc)
     return rc;
 }
 
-/* With a sweep worker's mode cache (modecache.h): the cantilever set is a shared
- * reference, dropped by the model's usual free call. */
-static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
+/* The case's preconditions for this model; 0, or 2 with the message in err. */
+static int check_case(const bp_case *c, char *err, size_t errlen)
 {
-    const bp_case *c = ctx->c;
-    bp_modecache *cache = ctx->cache;
-    char *err = ctx->err;
-    size_t errlen = ctx->errlen;
-    *out = NULL;
     if (!c->enabled) {
         snprintf(err, errlen, "model.type = coupled needs the pendulum (pendulum.enabled = "
                  "true)");
@@ -781,16 +775,12 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
                  "cable.area_m2 > 0 and cable.segments >= 1");
         return 2;
     }
-    bp_model *m = calloc(1, sizeof *m);
-    cpl_impl *C = calloc(1, sizeof *C);
-    if (!m || !C) {
-        free(m);
-        free(C);
-        return -1;
-    }
-    m->impl = C;
-    m->name = "coupled";
-    m->destroy = cpl_destroy;
+    return 0;
+}
+
+/* Copy the case's scalars into C (no allocation). */
+static void copy_params(cpl_impl *C, const bp_case *c)
+{
     C->cable = c->cable_model;
     C->n = c->flex_modes;
     C->na = c->axial_on ? c->axial_modes : 0;
@@ -802,23 +792,30 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     C->zeta_a = c->axial_damping_ratio;
     C->mb = c->mass_per_length_kg_m;
     C->lb = c->length_m;
+}
+
+/* Lone-cantilever modes, the base, N~_j, psi_j(lb)/N_jj, kappa (2) and C (4);
+ * 0, 2 (message in err) or -1. */
+static int beam_eigenset(bp_model *m, cpl_impl *C, const bp_case *c, bp_modecache *cache,
+                         char *err, size_t errlen)
+{
     /* lone-cantilever modes (pendulum = 0); with gravity they carry the static tension,
      * the pendulum's weight included (docs/gravity.md §5) */
     bp_flex_params fp;
     bp_case_flex_params(c, 0, 1, &fp);
     if (bp_modecache_flex(cache, &fp, C->n, &C->modes)) {
         snprintf(err, errlen, "could not compute %d cantilever modes for this case", C->n);
-        return fail(m, 2);
+        return 2;
     }
     m->flex = C->modes;
     m->block_omega_rad_s[BP_BLK_FLEX] = C->modes->omega_rad_s;
     int brc = bp_base_from_case(c, &C->base, &m->motion, err, errlen);
     if (brc)
-        return fail(m, brc);
+        return brc;
     C->nb = calloc((size_t)C->n, sizeof(double));
     C->tip_over_N = calloc((size_t)C->n, sizeof(double));
     if (!C->nb || !C->tip_over_N)
-        return fail(m, -1);
+        return -1;
     C->kappa = 1.0;
     C->C = 0.0;
     for (int j = 0; j < C->n; ++j) {
@@ -828,39 +825,51 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
         C->kappa -= C->nb[j] * psi;                                      /* (2) */
         C->C += psi * psi / Njj;                                         /* (4) */
     }
+    return 0;
+}
+
+/* The clamped-free bar's modes (6) when C->na > 0; 0, 2 (message in err) or -1. */
+static int axial_eigenset(bp_model *m, cpl_impl *C, const bp_case *c, char *err,
+                          size_t errlen)
+{
     /* clamped-free bar (6): psi_k = sin(beta_k x), beta_k lb = (k - 1/2) pi */
-    if (C->na) {
-        if (!(c->axial_E_Pa > 0) || !(c->axial_density_kg_m3 > 0)) {
-            snprintf(err, errlen, "model.axial needs axial.E_Pa > 0 and axial.density_kg_m3 > 0");
-            return fail(m, 2);
-        }
-        C->Om = calloc((size_t)C->na, sizeof(double));
-        C->phiA = calloc((size_t)C->na, sizeof(double));
-        C->nbA = calloc((size_t)C->na, sizeof(double));
-        C->phiA_over_N = calloc((size_t)C->na, sizeof(double));
-        if (!C->Om || !C->phiA || !C->nbA || !C->phiA_over_N)
-            return fail(m, -1);
-        double cb = sqrt(c->axial_E_Pa / c->axial_density_kg_m3);
-        C->NA_kg = 0.5 * C->mb * C->lb;
-        C->Cz = 0.0;
-        for (int k = 0; k < C->na; ++k) {
-            C->Om[k] = (k + 0.5) * M_PI * cb / C->lb;
-            C->phiA[k] = (k % 2) ? -1.0 : 1.0;
-            C->phiA_over_N[k] = C->phiA[k] / C->NA_kg;
-            C->nbA[k] = C->phiA[k] / (C->NA_kg * C->Om[k] * C->Om[k]);  /* static, m/N */
-            C->Cz += C->phiA[k] * C->phiA[k] / C->NA_kg;
-        }
-        m->block_omega_rad_s[BP_BLK_AXIAL] = C->Om;
+    if (!C->na)
+        return 0;
+    if (!(c->axial_E_Pa > 0) || !(c->axial_density_kg_m3 > 0)) {
+        snprintf(err, errlen, "model.axial needs axial.E_Pa > 0 and axial.density_kg_m3 > 0");
+        return 2;
     }
-    /* cable statics (9), (11) */
-    double mc = 0.0;
+    C->Om = calloc((size_t)C->na, sizeof(double));
+    C->phiA = calloc((size_t)C->na, sizeof(double));
+    C->nbA = calloc((size_t)C->na, sizeof(double));
+    C->phiA_over_N = calloc((size_t)C->na, sizeof(double));
+    if (!C->Om || !C->phiA || !C->nbA || !C->phiA_over_N)
+        return -1;
+    double cb = sqrt(c->axial_E_Pa / c->axial_density_kg_m3);
+    C->NA_kg = 0.5 * C->mb * C->lb;
+    C->Cz = 0.0;
+    for (int k = 0; k < C->na; ++k) {
+        C->Om[k] = (k + 0.5) * M_PI * cb / C->lb;
+        C->phiA[k] = (k % 2) ? -1.0 : 1.0;
+        C->phiA_over_N[k] = C->phiA[k] / C->NA_kg;
+        C->nbA[k] = C->phiA[k] / (C->NA_kg * C->Om[k] * C->Om[k]);  /* static, m/N */
+        C->Cz += C->phiA[k] * C->phiA[k] / C->NA_kg;
+    }
+    m->block_omega_rad_s[BP_BLK_AXIAL] = C->Om;
+    return 0;
+}
+
+/* Cable statics (9), (11): node masses, segment tensions, L0, kseg, the static tip load
+ * and pivot drop; 0 or -1. */
+static int cable_statics(cpl_impl *C, const bp_case *c)
+{
     if (C->cable == BP_CABLE_RIGID) {
         C->N = 0;
         C->W_static = C->T_static = C->mp * C->g;
     } else {
         C->N = C->cable == BP_CABLE_SPRING ? 1 : c->segments;
-        mc = C->cable == BP_CABLE_SPRING ? 0.0
-                                         : c->cable_density_kg_m3 * c->area_m2 * C->lc;
+        double mc = C->cable == BP_CABLE_SPRING ? 0.0
+                                                : c->cable_density_kg_m3 * c->area_m2 * C->lc;
         int N = C->N;
         C->mnode = calloc((size_t)N, sizeof(double));
         C->Zs = calloc((size_t)N, sizeof(double));
@@ -870,7 +879,7 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
         C->segK = calloc((size_t)4 * N, sizeof(double));
         C->segT = calloc((size_t)N, sizeof(double));
         if (!C->mnode || !C->Zs || !C->noff || !C->Wseg || !C->segF || !C->segK || !C->segT)
-            return fail(m, -1);
+            return -1;
         C->m0 = mc / (2.0 * N);                       /* trapezoidal lumping           */
         for (int i = 0; i < N; ++i)
             C->mnode[i] = mc / N;
@@ -890,11 +899,18 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     C->zt_s = 0.0;
     for (int k = 0; k < C->na; ++k)
         C->zt_s += C->phiA[k] * C->nbA[k] * C->W_static;
+    return 0;
+}
+
+/* The state layout, node offsets and static Z, the modal blocks, y0 at static
+ * equilibrium and its energy E_static; 0 or -1. */
+static int layout_and_statics(bp_model *m, cpl_impl *C)
+{
     /* layout (layout.h): FLEX, AXIAL, MASS, CHAIN */
     int mass_states = C->cable == BP_CABLE_RIGID ? 2 : 4;
     int chain_states = C->N > 1 ? 4 * (C->N - 1) : 0;
     if (bp_layout_init(&m->layout, C->n, 0, C->na, mass_states, chain_states))
-        return fail(m, -1);
+        return -1;
     for (int i = 0; i < C->N; ++i) {
         C->noff[i] = i == C->N - 1 ? m->layout.off[BP_BLK_MASS]
                                    : m->layout.off[BP_BLK_CHAIN] + 4 * i;
@@ -909,15 +925,21 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
     C->work = calloc((size_t)m->layout.n, sizeof(double));
     if (!m->y0 || !C->work)
-        return fail(m, -1);
+        return -1;
     /* static equilibrium at rest, then its energy */
     for (int k = 0; k < C->na; ++k)
         m->y0[bp_q(&m->layout, BP_BLK_AXIAL, k)] = C->nbA[k] * C->W_static;
-    {
-        bp_coupled_energy E;
-        energy(m, 0.0, 0.0, m->y0, &E);
-        C->E_static = E.total_J;
-    }
+    bp_coupled_energy E;
+    energy(m, 0.0, 0.0, m->y0, &E);
+    C->E_static = E.total_J;
+    return 0;
+}
+
+/* The initial state (comoving or rest, then the initial swing); *dX0, *dXd0 = what the
+ * swing changes in the mass's lateral position and velocity; 0 or 2 (message in err). */
+static int initial_state(bp_model *m, cpl_impl *C, const bp_case *c, double *dX0,
+                         double *dXd0, char *err, size_t errlen)
+{
     /* initial state: comoving (everything moves rigidly with the base) or rest */
     double f0, fd0;
     bp_base_eval(&C->base, 0.0, &f0, &fd0, NULL);
@@ -932,30 +954,31 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
             m->y0[C->noff[i] + 2] = fd0;
         }
     }
-    /* initial swing (model.initial_angle_rad, initial_rate_rad_s): bp_coupled_set_swing;
-     * dX0, dXd0 = what it changes in the mass's lateral position and velocity */
-    double dX0 = 0.0, dXd0 = 0.0;
-    int swing = c->initial_angle_rad != 0.0 || c->initial_rate_rad_s != 0.0;
-    if (swing) {
-        cpl_eval e0, e1;
-        evaluate(m, 0.0, m->y0, C->work, 0, &e0);
-        if (bp_coupled_set_swing(m, c->initial_angle_rad, c->initial_rate_rad_s)) {
-            snprintf(err, errlen, "model.initial_angle_rad = %g, model.initial_rate_rad_s = "
-                     "%g: the %s cable has no quasi-static stretched state there (its "
-                     "stiffness cable.EA_N cannot hold the centrifugal force, or the static "
-                     "stretch exceeds 100 %%)", c->initial_angle_rad, c->initial_rate_rad_s,
-                     C->cable == BP_CABLE_SPRING ? "spring" : "distributed");
-            return fail(m, 2);
-        }
-        evaluate(m, 0.0, m->y0, C->work, 0, &e1);
-        dX0 = e1.X - e0.X;
-        dXd0 = e1.Xd - e0.Xd;
+    /* initial swing (model.initial_angle_rad, initial_rate_rad_s): bp_coupled_set_swing */
+    *dX0 = *dXd0 = 0.0;
+    if (c->initial_angle_rad == 0.0 && c->initial_rate_rad_s == 0.0)
+        return 0;
+    cpl_eval e0, e1;
+    evaluate(m, 0.0, m->y0, C->work, 0, &e0);
+    if (bp_coupled_set_swing(m, c->initial_angle_rad, c->initial_rate_rad_s)) {
+        snprintf(err, errlen, "model.initial_angle_rad = %g, model.initial_rate_rad_s = "
+                 "%g: the %s cable has no quasi-static stretched state there (its "
+                 "stiffness cable.EA_N cannot hold the centrifugal force, or the static "
+                 "stretch exceeds 100 %%)", c->initial_angle_rad, c->initial_rate_rad_s,
+                 C->cable == BP_CABLE_SPRING ? "spring" : "distributed");
+        return 2;
     }
-    if (build_pattern(m, C))
-        return fail(m, -1);
-    m->ode = (bp_ode){.n = m->layout.n, .rhs = cpl_rhs, .jac = cpl_jac,
-                      .pattern = &m->pattern, .user = m};
-    /* the linear model of the same case (dwL, dQ_xxL) */
+    evaluate(m, 0.0, m->y0, C->work, 0, &e1);
+    *dX0 = e1.X - e0.X;
+    *dXd0 = e1.Xd - e0.Xd;
+    return 0;
+}
+
+/* The linear model of the same case (dwL, dQ_xxL) and, with a swing, its initial modal
+ * state; 0, 2 or -1 (message in err). */
+static int linear_reference(cpl_impl *C, const bp_case *c, int swing, double dX0,
+                            double dXd0, char *err, size_t errlen)
+{
     bp_case cl = *c;
     cl.type = BP_MODEL_LINEAR;
     /* the reference's swing is this model's exact dX0, dXd0 (add_free_swing), not the
@@ -966,12 +989,12 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     int rc = bp_model_linear.create(&lctx, &C->lin);
     if (rc) {
         snprintf(err, errlen, "linear reference model: %s", rc == 2 ? lerr : "no memory");
-        return fail(m, rc);
+        return rc;
     }
     C->ylin = calloc((size_t)C->lin->layout.n, sizeof(double));
     C->rowlin = calloc((size_t)C->lin->ncols, sizeof(double));
     if (!C->ylin || !C->rowlin)
-        return fail(m, -1);
+        return -1;
     /* the initial swing for the linear reference: the mass displaced by dX0 (moving at
      * dXd0) relative to the undeformed beam, projected on the beam-pendulum modes with
      * their mass orthogonality, a_j(0) = mp Y_j dX0 / N_jj */
@@ -980,10 +1003,16 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
         C->lin_a0 = calloc((size_t)lf->n, sizeof(double));
         C->lin_ad0 = calloc((size_t)lf->n, sizeof(double));
         if (!C->lin_a0 || !C->lin_ad0)
-            return fail(m, -1);
+            return -1;
         bp_flexmodes_swing_state(lf, C->mp, dX0, dXd0, C->lin_a0, C->lin_ad0);
         C->zeta_lin = c->damping_ratio;
     }
+    return 0;
+}
+
+/* The output columns and the model's callbacks (no allocation). */
+static void set_outputs(bp_model *m, cpl_impl *C)
+{
     int nc = 0;
     for (; nc < BASE_COLS; ++nc)
         C->cols[nc] = base_cols[nc];
@@ -998,6 +1027,44 @@ static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
     m->shape = cpl_shape;
     m->at_break = cpl_at_break;
     m->exact_state = NULL;
+}
+
+/* With a sweep worker's mode cache (modecache.h): the cantilever set is a shared
+ * reference, dropped by the model's usual free call. */
+static int coupled_create(const bp_model_ctx *ctx, bp_model **out)
+{
+    const bp_case *c = ctx->c;
+    char *err = ctx->err;
+    size_t errlen = ctx->errlen;
+    *out = NULL;
+    int rc = check_case(c, err, errlen);
+    if (rc)
+        return rc;
+    bp_model *m = calloc(1, sizeof *m);
+    cpl_impl *C = calloc(1, sizeof *C);
+    if (!m || !C) {
+        free(m);
+        free(C);
+        return -1;
+    }
+    m->impl = C;
+    m->name = "coupled";
+    m->destroy = cpl_destroy;
+    copy_params(C, c);
+    double dX0, dXd0;
+    if ((rc = beam_eigenset(m, C, c, ctx->cache, err, errlen)) ||
+        (rc = axial_eigenset(m, C, c, err, errlen)) || (rc = cable_statics(C, c)) ||
+        (rc = layout_and_statics(m, C)) ||
+        (rc = initial_state(m, C, c, &dX0, &dXd0, err, errlen)))
+        return fail(m, rc);
+    if (build_pattern(m, C))
+        return fail(m, -1);
+    m->ode = (bp_ode){.n = m->layout.n, .rhs = cpl_rhs, .jac = cpl_jac,
+                      .pattern = &m->pattern, .user = m};
+    int swing = c->initial_angle_rad != 0.0 || c->initial_rate_rad_s != 0.0;
+    if ((rc = linear_reference(C, c, swing, dX0, dXd0, err, errlen)))
+        return fail(m, rc);
+    set_outputs(m, C);
     if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks))
         return fail(m, -1);
     if (!m->motion && C->cable == BP_CABLE_RIGID && c->duration_s < c->t_end_s)
