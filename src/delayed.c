@@ -289,59 +289,45 @@ static int zero_history(double t_s, double *z, double *zdot, void *user)
     return 0;
 }
 
-/* Sweep workers pass their mode cache (modecache.h): the sets are shared references,
- * dropped by delayed_destroy's usual free calls. */
-static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
+/* Mode counts of the three blocks (na = 0 without model.axial). */
+typedef struct {
+    int nf, nc, na;
+} delayed_sizes;
+
+/* The flexural, cable and (with model.axial) extensional mode sets and the base;
+ * 0, or 2 / the base's code with the message in err. */
+static int mode_sets(bp_model *m, delayed_impl *D, const bp_case *c, bp_modecache *mc,
+                     delayed_sizes n, char *err, size_t errlen)
 {
-    const bp_case *c = ctx->c;
-    bp_modecache *mc = ctx->cache;
-    char *err = ctx->err;
-    size_t errlen = ctx->errlen;
-    *out = NULL;
-    bp_model *m = calloc(1, sizeof *m);
-    delayed_impl *D = calloc(1, sizeof *D);
-    if (!m || !D) {
-        free(m);
-        free(D);
-        return -1;
-    }
-    m->impl = D;
-    m->name = "delayed";
-    m->destroy = delayed_destroy;
-    int nf = c->flex_modes, nc = c->cable_modes, na = c->axial_on ? c->axial_modes : 0;
-    D->axial_on = c->axial_on;
-    D->use_phi = c->delayed_angle == BP_ANGLE_PHI;
-    D->mp = c->mass_kg;
-    D->lc = c->cable_length_m;
-    D->delay_s = c->delay_s;
-    D->EA_c = c->EA_N;
     bp_flex_params fp;
     bp_case_flex_params(c, 1, 0, &fp);
     bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
                           c->mass_kg, c->paper_projection};
-    if (bp_modecache_flex(mc, &fp, nf, &D->flex) || bp_modecache_cable(mc, &cp, nc, &D->cable)) {
+    if (bp_modecache_flex(mc, &fp, n.nf, &D->flex) ||
+        bp_modecache_cable(mc, &cp, n.nc, &D->cable)) {
         snprintf(err, errlen, "could not compute the flexural or cable modes of this case");
-        bp_model_free(m);
         return 2;
     }
-    if (na) {
+    if (n.na) {
         bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
                               c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
                               c->cable_length_m, c->mass_kg, c->paper_projection};
-        if (bp_modecache_axial(mc, &ap, na, &D->axial)) {
+        if (bp_modecache_axial(mc, &ap, n.na, &D->axial)) {
             snprintf(err, errlen, "could not compute the extensional modes of this case");
-            bp_model_free(m);
             return 2;
         }
         D->EA_b = D->axial->bar_EA_N;
     }
     D->omega_o = D->flex->omega_o_rad_s;
     m->flex = D->flex;
-    int brc = bp_base_from_case(c, &D->base, &m->motion, err, errlen);
-    if (brc) {
-        bp_model_free(m);
-        return brc;
-    }
+    return bp_base_from_case(c, &D->base, &m->motion, err, errlen);
+}
+
+/* The per-mode coupling coefficients (N~, angle weights c_j/lc, psi_j(lb)/N_jj, cable
+ * psi'(0), axial psi'(lb)) and static_sum_c; 0 or -1. */
+static int coefficients(delayed_impl *D, const bp_case *c, delayed_sizes n)
+{
+    int nf = n.nf, nc = n.nc, na = n.na;
     D->nb_flex = calloc((size_t)nf, sizeof(double));
     D->c_pos = calloc((size_t)nf, sizeof(double));
     D->tip_over_njj = calloc((size_t)nf, sizeof(double));
@@ -350,10 +336,8 @@ static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
     D->nb_axial = calloc((size_t)(na ? na : 1), sizeof(double));
     D->dpsi_ab_tip = calloc((size_t)(na ? na : 1), sizeof(double));
     if (!D->nb_flex || !D->c_pos || !D->tip_over_njj || !D->nb_cable || !D->dpsi_c0 ||
-        !D->nb_axial || !D->dpsi_ab_tip) {
-        bp_model_free(m);
+        !D->nb_axial || !D->dpsi_ab_tip)
         return -1;
-    }
     for (int j = 0; j < nf; ++j) {
         double nb = c->paper_nb ? D->flex->Nbj_paper_kg[j] : D->flex->Nbj_kg[j];
         D->nb_flex[j] = nb / D->flex->Njj_kg[j];
@@ -371,106 +355,117 @@ static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
         D->nb_axial[kk] = D->axial->Nbj_over_Njj_m_N[kk];
         bp_axialmodes_psi_b(D->axial, kk, c->length_m, 1, &D->dpsi_ab_tip[kk]);
     }
-    bp_layout_init(&m->layout, nf, nc, na, 0, 0);
+    return 0;
+}
+
+/* The state layout (FLEX, CABLE, AXIAL) and the modal blocks on it; 0 or -1. */
+static int blocks(bp_model *m, delayed_impl *D, const bp_case *c, delayed_sizes n)
+{
+    if (bp_layout_init(&m->layout, n.nf, n.nc, n.na, 0, 0))
+        return -1;
     bp_modalblock_init(&D->fb, &m->layout, BP_BLK_FLEX, D->flex->omega_rad_s, D->nb_flex,
                        c->damping_ratio);
     bp_modalblock_init(&D->cb, &m->layout, BP_BLK_CABLE, D->cable->omega_rad_s, D->nb_cable,
                        c->cable_damping_ratio);
     m->block_omega_rad_s[BP_BLK_FLEX] = D->flex->omega_rad_s;
     m->block_omega_rad_s[BP_BLK_CABLE] = D->cable->omega_rad_s;
-    if (na) {
+    if (n.na) {
         bp_modalblock_init(&D->ab, &m->layout, BP_BLK_AXIAL, D->axial->omega_rad_s,
                            D->nb_axial, c->axial_damping_ratio);
         m->block_omega_rad_s[BP_BLK_AXIAL] = D->axial->omega_rad_s;
     }
-    /* Jacobian pattern */
+    return 0;
+}
+
+/* The Jacobian pattern: the modal blocks, the Fc coupling of the cable and axial velocity
+ * rows to the flexural velocities and, without delay, the pivot load's rows; 0 or -1. */
+static int pattern(bp_model *m, delayed_impl *D, delayed_sizes n)
+{
     bp_jacpattern *p = &m->pattern;
-    if (bp_jacpattern_init(p, m->layout.n) || bp_modalblock_pattern(&D->fb, p) ||
-        bp_modalblock_pattern(&D->cb, p) || (na && bp_modalblock_pattern(&D->ab, p))) {
-        bp_model_free(m);
+    const bp_layout *L = &m->layout;
+    if (bp_jacpattern_init(p, L->n) || bp_modalblock_pattern(&D->fb, p) ||
+        bp_modalblock_pattern(&D->cb, p) || (n.na && bp_modalblock_pattern(&D->ab, p)))
         return -1;
-    }
     D->slot_cf = p->nslots;
-    for (int kk = 0; kk < nc; ++kk)
-        for (int j = 0; j < nf; ++j)
-            if (bp_jacpattern_add(p, bp_v(&m->layout, BP_BLK_CABLE, kk),
-                                  bp_v(&m->layout, BP_BLK_FLEX, j)) < 0) {
-                bp_model_free(m);
+    for (int kk = 0; kk < n.nc; ++kk)
+        for (int j = 0; j < n.nf; ++j)
+            if (bp_jacpattern_add(p, bp_v(L, BP_BLK_CABLE, kk), bp_v(L, BP_BLK_FLEX, j)) < 0)
                 return -1;
-            }
     D->slot_af = p->nslots;
-    for (int kk = 0; kk < na; ++kk)
-        for (int j = 0; j < nf; ++j)
-            if (bp_jacpattern_add(p, bp_v(&m->layout, BP_BLK_AXIAL, kk),
-                                  bp_v(&m->layout, BP_BLK_FLEX, j)) < 0) {
-                bp_model_free(m);
+    for (int kk = 0; kk < n.na; ++kk)
+        for (int j = 0; j < n.nf; ++j)
+            if (bp_jacpattern_add(p, bp_v(L, BP_BLK_AXIAL, kk), bp_v(L, BP_BLK_FLEX, j)) < 0)
                 return -1;
-            }
     D->slot_pf = p->nslots;
     if (D->delay_s == 0.0)
-        for (int j = 0; j < nf; ++j) {
-            int row = bp_v(&m->layout, BP_BLK_FLEX, j);
-            for (int i = 0; i < nf; ++i)
-                if (bp_jacpattern_add(p, row, bp_q(&m->layout, BP_BLK_FLEX, i)) < 0 ||
-                    bp_jacpattern_add(p, row, bp_v(&m->layout, BP_BLK_FLEX, i)) < 0) {
-                    bp_model_free(m);
+        for (int j = 0; j < n.nf; ++j) {
+            int row = bp_v(L, BP_BLK_FLEX, j);
+            for (int i = 0; i < n.nf; ++i)
+                if (bp_jacpattern_add(p, row, bp_q(L, BP_BLK_FLEX, i)) < 0 ||
+                    bp_jacpattern_add(p, row, bp_v(L, BP_BLK_FLEX, i)) < 0)
                     return -1;
-                }
-            for (int kk = 0; kk < nc; ++kk)
-                if (bp_jacpattern_add(p, row, bp_q(&m->layout, BP_BLK_CABLE, kk)) < 0) {
-                    bp_model_free(m);
+            for (int kk = 0; kk < n.nc; ++kk)
+                if (bp_jacpattern_add(p, row, bp_q(L, BP_BLK_CABLE, kk)) < 0)
                     return -1;
-                }
         }
-    if (bp_jacpattern_finalize(p)) {
-        bp_model_free(m);
-        return -1;
-    }
-    /* initial state: the flexural block as the linear model (comoving / rest, plus an
-     * initial swing), the cable and the extension at rest and unstretched */
+    return bp_jacpattern_finalize(p) ? -1 : 0;
+}
+
+/* y0: the flexural block as the linear model (comoving / rest, plus an initial swing), the
+ * cable and the extension at rest and unstretched; 0 or -1. */
+static int initial_state(bp_model *m, delayed_impl *D, const bp_case *c)
+{
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
-    if (!m->y0) {
-        bp_model_free(m);
+    if (!m->y0)
         return -1;
-    }
     double fd0;
     bp_base_eval(&D->base, 0.0, NULL, &fd0, NULL);
     /* (also rewrites D->nb_flex, with the same values as above) */
-    int rc = bp_linear_initial_state(c, D->flex, D->nb_flex, fd0, &m->layout, m->y0);
-    if (rc) {
-        bp_model_free(m);
+    if (bp_linear_initial_state(c, D->flex, D->nb_flex, fd0, &m->layout, m->y0))
         return -1;
-    }
-    /* the linear reference for dwL, dQ_xxL (the same initial swing, if any) */
+    return 0;
+}
+
+/* The linear reference for dwL, dQ_xxL (the same initial swing, if any), which must have
+ * an exact closed form; 0, 2 or -1 (message in err). */
+static int linear_reference(delayed_impl *D, const bp_case *c, char *err, size_t errlen)
+{
     bp_case lc = *c;
     lc.type = BP_MODEL_LINEAR;
     bp_model_ctx lctx = {.c = &lc, .cache = NULL, .err = err, .errlen = errlen};
-    rc = bp_model_linear.create(&lctx, &D->lin);
-    if (rc || !D->lin->exact_state) {
-        bp_model_free(m);
+    int rc = bp_model_linear.create(&lctx, &D->lin);
+    if (rc || !D->lin->exact_state)
         return rc ? rc : 2;
-    }
     D->ylin = calloc((size_t)D->lin->layout.n, sizeof(double));
     D->rowlin = calloc((size_t)D->lin->ncols, sizeof(double));
-    if (!D->ylin || !D->rowlin) {
-        bp_model_free(m);
+    if (!D->ylin || !D->rowlin)
         return -1;
-    }
-    if (D->delay_s > 0.0) {
-        m->delay = calloc(1, sizeof *m->delay);
-        if (!m->delay ||
-            bp_history_create(1, D->delay_s, zero_history, NULL, &m->delay->hist)) {
-            bp_model_free(m);
-            return -1;
-        }
-        m->delay->n_delays = 1;
-        m->delay->delays_s[0] = D->delay_s;
-        m->delay->store = delayed_store;
-    }
+    return 0;
+}
+
+/* With a delay Dt > 0, the model's delay part: one delayed quantity dQ, a zero history
+ * before t = 0 (history.h); 0 or -1. */
+static int delay_part(bp_model *m, const delayed_impl *D)
+{
+    if (!(D->delay_s > 0.0))
+        return 0;
+    m->delay = calloc(1, sizeof *m->delay);
+    if (!m->delay || bp_history_create(1, D->delay_s, zero_history, NULL, &m->delay->hist))
+        return -1;
+    m->delay->n_delays = 1;
+    m->delay->delays_s[0] = D->delay_s;
+    m->delay->store = delayed_store;
+    return 0;
+}
+
+/* The ODE, the output columns, the model's callbacks and the base's breaking points;
+ * 0 or -1. */
+static int finish(bp_model *m, delayed_impl *D, const bp_case *c, delayed_sizes n)
+{
     m->ode = (bp_ode){.n = m->layout.n, .rhs = delayed_rhs, .jac = delayed_jac,
                       .pattern = &m->pattern, .user = m};
     int ncol = 0;
-    for (; ncol < N_COLS_BASE + (na ? 1 : 0); ++ncol)
+    for (; ncol < N_COLS_BASE + (n.na ? 1 : 0); ++ncol)
         D->cols[ncol] = delayed_cols[ncol];
     D->cols[ncol++] = "base_vel_m_s";
     D->cols[ncol++] = "base_acc_m_s2";
@@ -479,9 +474,39 @@ static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
     m->output = delayed_output;
     m->shape = delayed_shape;
     m->at_break = delayed_at_break;
-    if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks)) {
-        bp_model_free(m);
+    return bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks) ? -1 : 0;
+}
+
+/* Sweep workers pass their mode cache (modecache.h): the sets are shared references,
+ * dropped by delayed_destroy's usual free calls. */
+static int delayed_create(const bp_model_ctx *ctx, bp_model **out)
+{
+    const bp_case *c = ctx->c;
+    *out = NULL;
+    bp_model *m = calloc(1, sizeof *m);
+    delayed_impl *D = calloc(1, sizeof *D);
+    if (!m || !D) {
+        free(m);
+        free(D);
         return -1;
+    }
+    m->impl = D;
+    m->name = "delayed";
+    m->destroy = delayed_destroy;
+    delayed_sizes n = {c->flex_modes, c->cable_modes, c->axial_on ? c->axial_modes : 0};
+    D->axial_on = c->axial_on;
+    D->use_phi = c->delayed_angle == BP_ANGLE_PHI;
+    D->mp = c->mass_kg;
+    D->lc = c->cable_length_m;
+    D->delay_s = c->delay_s;
+    D->EA_c = c->EA_N;
+    int rc;
+    if ((rc = mode_sets(m, D, c, ctx->cache, n, ctx->err, ctx->errlen)) ||
+        (rc = coefficients(D, c, n)) || (rc = blocks(m, D, c, n)) || (rc = pattern(m, D, n)) ||
+        (rc = initial_state(m, D, c)) || (rc = linear_reference(D, c, ctx->err, ctx->errlen)) ||
+        (rc = delay_part(m, D)) || (rc = finish(m, D, c, n))) {
+        bp_model_free(m);      /* the one cleanup path: delayed_destroy frees what exists */
+        return rc;
     }
     *out = m;
     return 0;
