@@ -111,42 +111,19 @@ static bpsim_status case_new(const char *path, const char *text, size_t len,
     return BPSIM_OK;
 }
 
-/* The whole file in a malloc'ed buffer; NULL with errno set on failure. */
-static char *read_file(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, fp);
-        if (n < cap)
-            break;
-        char *bigger = realloc(buf, cap *= 2);
-        if (!bigger) { free(buf); buf = NULL; errno = ENOMEM; }
-        else buf = bigger;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (bad && buf) {
-        free(buf);
-        errno = EIO;
-        return NULL;
-    }
-    *len = n;
-    return buf;
-}
-
 bpsim_status bpsim_case_load(const char *path, bpsim_case **out, bpsim_error *err)
 {
     if (!path || !out)
         return bp_api_fail(err, BPSIM_ERR_USAGE, "bpsim_case_load: NULL argument");
     size_t len = 0;
-    char *text = read_file(path, &len);
-    if (!text)
-        return bp_api_fail(err, BPSIM_ERR_INPUT, "%s: cannot read the case file: %s", path,
-                           strerror(errno));
+    char *text = NULL;
+    bp_case_error ce;
+    int rc = bp_case_read_text(path, &text, &len, &ce);   /* a directory said so, too */
+    if (rc) {
+        char buf[1600];
+        bp_case_error_format(&ce, buf, sizeof buf);
+        return bp_api_fail(err, rc < 0 ? BPSIM_ERR_NOMEM : BPSIM_ERR_INPUT, "%s", buf);
+    }
     bpsim_status s = case_new(path, text, len, out, err);
     free(text);
     return s;

@@ -25,6 +25,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -322,6 +323,8 @@ static void range_text(const key_def *k, char *buf, size_t len)
 }
 
 /* Parse one number strictly: the whole token, finite unless inf is allowed. */
+/* Returns 0, -1 (not a number, NaN, or inf where not allowed) or 1 (a number beyond what
+ * a double holds: overflow or underflow, e.g. 1e400, 1e-400). */
 static int parse_number(const char *s, int allow_inf, double *out)
 {
     while (isspace((unsigned char)*s)) ++s;
@@ -330,7 +333,8 @@ static int parse_number(const char *s, int allow_inf, double *out)
     errno = 0;
     double v = strtod(s, &end);
     while (isspace((unsigned char)*end)) ++end;
-    if (*end || errno == ERANGE) return -1;
+    if (*end) return -1;
+    if (errno == ERANGE) return 1;
     if (isnan(v)) return -1;
     if (isinf(v) && !allow_inf) return -1;
     *out = v;
@@ -389,7 +393,7 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
     case K_LIST: {
         double *arr = (double *)field;
         int *count = (int *)((char *)c + k->count_offset);
-        int n = 0, rc = 0;
+        int n = 0, rc = 0, prc;
         char *buf = strdup(value);   /* any length: the limits are BP_MAX_LIST values */
         if (!buf) {                  /* and, in a file, BP_MAX_LINE characters        */
             set_err(err, file, line, full, "", "no memory for the list%s", "");
@@ -403,9 +407,11 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
                 snprintf(msg, sizeof msg, "more than %d values", BP_MAX_LIST);
                 set_err(err, file, line, full, value, "%s", msg);
                 rc = 2;
-            } else if (parse_number(tok, 0, &v)) {
-                snprintf(msg, sizeof msg, "'%.64s%s' is not a number (allowed: %s)", tok,
-                         strlen(tok) > 64 ? "..." : "", range);
+            } else if ((prc = parse_number(tok, 0, &v)) != 0) {
+                snprintf(msg, sizeof msg, "'%.64s%s' is %s (allowed: %s)", tok,
+                         strlen(tok) > 64 ? "..." : "",
+                         prc > 0 ? "out of range (beyond double precision)" : "not a number",
+                         range);
                 set_err(err, file, line, full, value, "%s", msg);
                 rc = 2;
             } else if (!in_range(k, v)) {
@@ -426,9 +432,11 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
     }
     default: {
         double v;
-        if (parse_number(value, k->allow_inf, &v)) {
-            set_err(err, file, line, full, value,
-                    "not a finite number (allowed: %s)", range);
+        int prc = parse_number(value, k->allow_inf, &v);
+        if (prc) {
+            set_err(err, file, line, full, value, "%s (allowed: %s)",
+                    prc > 0 ? "out of range (beyond double precision)" : "not a finite number",
+                    range);
             return 2;
         }
         if (!in_range(k, v)) {
@@ -1143,9 +1151,61 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
         set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
         return 2;
     }
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(fp);
+        set_err(err, path, 0, "", "", "is a directory, not a case file%s", "");
+        return 2;
+    }
     int rc = load_stream(fp, path, n_set, set, modes_only, c, err);
+    if (ferror(fp)) {   /* a read error is not the end of the file */
+        set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
+        rc = 2;
+    }
     fclose(fp);
     return rc;
+}
+
+int bp_case_read_text(const char *path, char **text, size_t *len, bp_case_error *err)
+{
+    memset(err, 0, sizeof *err);
+    *text = NULL;
+    *len = 0;
+    FILE *fp = fopen(path, "rb");
+    int e = fp ? 0 : errno;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    while (fp) {
+        if (n == cap) {
+            char *nb = cap < BP_CASE_TEXT_MAX ? realloc(buf, cap ? 2 * cap : 8192) : NULL;
+            if (!nb) {
+                e = cap < BP_CASE_TEXT_MAX ? ENOMEM : EFBIG;
+                break;
+            }
+            buf = nb;
+            cap = cap ? 2 * cap : 8192;
+        }
+        errno = 0;
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (!got) {
+            if (ferror(fp)) e = errno ? errno : EIO;
+            break;
+        }
+    }
+    if (fp) fclose(fp);
+    if (e) {
+        free(buf);
+        if (e == EISDIR)
+            set_err(err, path, 0, "", "", "is a directory, not a case file%s", "");
+        else
+            set_err(err, path, 0, "", "", "cannot read the case file: %s",
+                    e == EFBIG ? "larger than 16 MB" : strerror(e));
+        return e == ENOMEM ? -1 : 2;
+    }
+    *text = buf;
+    *len = n;
+    return 0;
 }
 
 int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,

@@ -175,8 +175,14 @@ int bp_sweep_point_case(const bp_sweep_plan *p, long i, bp_case *c, bp_case_erro
      * cannot reach a point (the fingerprint is of the same bytes) */
     int rc = bp_case_load_text(p->case_path, p->case_text, p->case_len, n, sets,
                                p->modes_only, c, err);
-    if (rc)
+    if (rc) {
+        /* an axis value is applied like --set, but the user wrote --vary */
+        for (int a = 0; a < p->n_axes; ++a)
+            if (!strcmp(err->file, "--set") && !strcmp(err->key, p->axes[a].key) &&
+                !strcmp(err->value, p->axes[a].values[idx[a]]))
+                snprintf(err->file, sizeof err->file, "--vary");
         return rc;
+    }
     /* a varied value that validation replaced (a derived key of the file wins) */
     for (int a = 0; a < p->n_axes; ++a) {
         echo_find f;
@@ -216,37 +222,11 @@ void bp_sweep_plan_free(bp_sweep_plan *p)
 /* The whole case file into p->case_text (malloc'ed); returns 0, or 2 with err. */
 static int read_case(bp_sweep_plan *p, const char *path, char *err, size_t errlen)
 {
-    FILE *fp = fopen(path, "rb");
-    int e = fp ? 0 : errno;
-    char *buf = NULL;
-    size_t n = 0, cap = 0;
-    while (fp) {
-        if (n == cap) {
-            char *nb = cap < BP_SWEEP_CASE_MAX ? realloc(buf, cap ? 2 * cap : 8192) : NULL;
-            if (!nb) {
-                e = cap < BP_SWEEP_CASE_MAX ? ENOMEM : EFBIG;
-                break;
-            }
-            buf = nb;
-            cap = cap ? 2 * cap : 8192;
-        }
-        errno = 0;
-        size_t got = fread(buf + n, 1, cap - n, fp);
-        n += got;
-        if (!got) {
-            if (ferror(fp)) e = errno ? errno : EIO;
-            break;
-        }
-    }
-    if (fp) fclose(fp);
-    if (e) {
-        free(buf);
-        snprintf(err, errlen, "%s: cannot read the case file: %s", path,
-                 e == EFBIG ? "larger than 16 MB" : strerror(e));
+    bp_case_error e;
+    if (bp_case_read_text(path, &p->case_text, &p->case_len, &e)) {
+        bp_case_error_format(&e, err, errlen);
         return 2;
     }
-    p->case_text = buf;
-    p->case_len = n;
     return 0;
 }
 

@@ -190,7 +190,7 @@ expect 0 "" "run --output=DIR --set=K=V" -- "$BPSIM" run "$good" --output="$tmp/
 [ "$(wc -l < "$tmp/eq/history.csv")" -eq 7 ] && ok "--set=K=V applied" || bad "--set=K=V not applied"
 expect 0 "" "run -s K=V -oDIR" -- "$BPSIM" run "$good" -s solver.t_end_s=0.5 "-o$tmp/eq2"
 cmp -s "$tmp/eq/history.csv" "$tmp/eq2/history.csv" && ok "-s / -oDIR spell --set / --output" || bad "-s, -oDIR differ"
-expect 2 "\-\-set needs S.K=V" "--set without a value" -- "$BPSIM" run "$good" --set
+expect 2 "\-\-set needs a value, S.K=V: override a case-file key" "--set without a value" -- "$BPSIM" run "$good" --set
 expect 2 "\-j 0: out of range (expected an integer in \[1, 4096\])" "sweep -j 0" -- "$BPSIM" sweep "$good" --vary beam.mu_r=1 -j 0
 expect 2 "unexpected argument x" "keys takes no argument" -- "$BPSIM" keys x
 docs=$(cd "$(dirname "$0")/.." && pwd)/docs/cli.md
@@ -277,6 +277,53 @@ expect 3 "hint: raise solver.max_step_s (0 = no limit) or solver.max_steps" "a s
 expect 3 "hint: raise solver.max_steps, add modal damping" "a max_steps failure without a step limit keeps its hint" -- \
   "$BPSIM" run "$good" --set solver.max_steps=5 -o "$tmp/msr"
 [ -e "$tmp/msr" ] && bad "a refused or failed run left output" || ok "refused and failed runs wrote nothing"
+
+# the small ones: compare's lists, modes --modes, a directory or a pipe as the case,
+# plurals, --vary in --vary errors, a number beyond double precision
+cpl="$cases/coupling-fig8.ini"
+expect 2 "\-\-delays 1e9: model.delay_s = 1e9: out of range (allowed: \[0, 1000\] s)" "compare --delays 1e9 (model.delay_s's range)" -- \
+  "$BPSIM" compare "$cpl" --delays 1e9 -o "$tmp/cmpx"
+expect 2 "the variant delayed_Dt0s is given twice" "compare --delays 0,0 refused" -- "$BPSIM" compare "$cpl" --delays 0,0 -o "$tmp/cmpx"
+expect 2 "the variant linear is given twice" "compare --models linear,linear refused" -- "$BPSIM" compare "$cpl" --models linear,linear -o "$tmp/cmpx"
+expect 2 "\-\-models '': expected a comma-separated list of linear, delayed, coupled" "compare --models '' refused" -- \
+  "$BPSIM" compare "$cpl" --models "" -o "$tmp/cmpx"
+expect 2 "\-\-models needs a value, LIST: models to run, from linear,delayed,coupled" "compare --models without a value" -- \
+  "$BPSIM" compare "$cpl" --models
+expect 2 "\-\-delays 0.01 needs the delayed model" "compare --delays without the delayed model" -- \
+  "$BPSIM" compare "$cpl" --models linear --delays 0.01 -o "$tmp/cmpx"
+[ -e "$tmp/cmpx" ] && bad "a refused compare left output" || ok "refused compares wrote nothing"
+expect 0 "" "modes --cable --modes 300 (cable.modes allows 5000)" -- "$BPSIM" modes "$cases/cable-fig7.ini" --cable --modes 300
+[ "$(grep -c '^ *[0-9]' "$tmp/out")" -eq 300 ] && ok "300 cable modes listed" || bad "cable modes: $(grep -c '^ *[0-9]' "$tmp/out") rows"
+expect 2 "\-\-modes 6000: out of range (expected an integer in \[1, 5000\])" "modes --cable --modes 6000" -- \
+  "$BPSIM" modes "$cases/cable-fig7.ini" --cable --modes 6000
+expect 2 "\-\-modes: model.flex_modes = 300: out of range (allowed: \[1, 200\])" "modes --modes 300 (flexural)" -- \
+  "$BPSIM" modes "$good" --modes 300
+expect 2 "$tmp: is a directory, not a case file" "run DIR" -- "$BPSIM" run "$tmp" -o "$tmp/o"
+expect 2 "$tmp: is a directory, not a case file" "sweep DIR" -- "$BPSIM" sweep "$tmp" --vary beam.mu_r=1,2 -o "$tmp/o"
+expect 2 "$tmp: is a directory, not a case file" "converge DIR" -- "$BPSIM" converge "$tmp" -o "$tmp/o"
+# (from a pipe: a redirected file would be opened afresh through /dev/stdin)
+expect 0 "" "run /dev/stdin" -- sh -c 'cat "$2" | "$0" run /dev/stdin -o "$1"' "$BPSIM" "$tmp/stdin-run" "$good"
+expect 0 "" "converge /dev/stdin (read once for all its runs)" -- sh -c 'cat "$2" | "$0" converge /dev/stdin \
+  --rtol 1e-3,1e-4 --methods bdf --solvers dense --no-plot -o "$1"' "$BPSIM" "$tmp/stdin-cv" "$good"
+grep -q '"ok"' "$tmp/stdin-cv/converge.csv" 2>/dev/null && ! grep -q 'input:' "$tmp/stdin-cv/converge.csv" &&
+  ok "converge /dev/stdin: every run ok" || bad "converge /dev/stdin: $(head -c 300 "$tmp/stdin-cv/converge.csv" 2>&1)"
+expect 0 "" "sweep /dev/stdin (read once)" -- sh -c 'cat "$2" | "$0" sweep /dev/stdin --vary beam.mu_r=40,50 \
+  -j 1 --no-progress -o "$1"' "$BPSIM" "$tmp/stdin-sw" "$good"
+expect 0 "" "modes sweep of one point" -- "$BPSIM" modes --kappa-o 1:1:1 --mu-r 5 --modes 1 -o "$tmp/one"
+grep -q "bpsim: 1 point, mu_r = 5, 1 mode ->" "$tmp/out" && ok "plural: 1 point, 1 mode" || bad "plural: $(cat "$tmp/out")"
+expect 0 "" "sweep of one point" -- "$BPSIM" sweep "$good" --vary beam.mu_r=50 -j 1 --no-progress -o "$tmp/one-sw"
+grep -q "sweep good: 1 point (" "$tmp/err" && ok "plural: sweep of 1 point" || bad "plural: $(cat "$tmp/err")"
+expect 0 "" "converge of one run" -- "$BPSIM" converge "$good" --rtol 1e-3 --methods bdf --solvers dense --no-plot -o "$tmp/one-cv"
+grep -q "converge good: 1 run ->" "$tmp/out" && ok "plural: 1 run" || bad "plural: $(tail -1 "$tmp/out")"
+expect 2 "\-\-vary: beam.EI_Nm2 = abc: not a finite number" "a --vary error says --vary" -- \
+  "$BPSIM" sweep "$good" --vary beam.EI_Nm2=abc,1 -o "$tmp/o"
+expect 2 "\-\-vary: beam.EJ = 1: unknown key" "an unknown --vary key says --vary" -- "$BPSIM" sweep "$good" --vary beam.EJ=1,2 -o "$tmp/o"
+expect 2 "\-\-set: beam.EI_Nm2 = 1e-400: out of range (beyond double precision" "1e-400 is out of range" -- \
+  "$BPSIM" run "$good" --set beam.EI_Nm2=1e-400 -o "$tmp/o"
+mk 's/^EI_Nm2 = 57.4/EI_Nm2 = 1e400/'
+expect 2 "c.ini:2: beam.EI_Nm2 = 1e400: out of range (beyond double precision" "1e400 in a case file is out of range" -- \
+  "$BPSIM" run "$tmp/c.ini" -o "$tmp/o"
+[ -e "$tmp/o" ] && bad "a refused case left output" || ok "refused cases wrote nothing"
 
 # the documented case-file key table (docs/keys.md) is exactly what `bpsim keys --markdown` prints
 readme=$(cd "$(dirname "$0")/.." && pwd)/docs/keys.md

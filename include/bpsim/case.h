@@ -108,6 +108,12 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
  * BP_CASE_PARSE_ONLY checks the syntax, the keys and each value's range, not the case's
  * completeness or consistency (bpsim.h: a case is validated by each run). */
 #define BP_CASE_PARSE_ONLY (-1)
+/* Read the case file `path` whole (at most BP_CASE_TEXT_MAX bytes) into *text (malloc'ed,
+ * *len bytes): read once, then parsed any number of times with bp_case_load_text, so a
+ * study's runs all see the same case even if the file changes or is a pipe (/dev/stdin).
+ * Returns 0, 2 (unreadable, a directory, too large; err filled) or -1 (no memory). */
+#define BP_CASE_TEXT_MAX (16u << 20)
+int bp_case_read_text(const char *path, char **text, size_t *len, bp_case_error *err);
 int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
                       const char *const *set, int modes_only, bp_case *c, bp_case_error *err);
 

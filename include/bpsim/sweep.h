@@ -15,7 +15,6 @@
 #define BP_SWEEP_MAX_POINTS 10000000L    /* points of one sweep                      */
 #define BP_SWEEP_LINE_MAX 8192           /* longest result row                       */
 #define BP_SWEEP_FULL_CHECK 20000L       /* plans up to this size validate every point */
-#define BP_SWEEP_CASE_MAX (16u << 20)    /* largest case file of a sweep (bytes)      */
 
 /* One --vary axis: the key and its values as text (exactly what bp_case_set receives). */
 typedef struct {

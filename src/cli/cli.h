@@ -138,6 +138,9 @@ int cli_load_case(const char *cmd, const char *path, int n_set, const char *cons
  * with SIGPIPE at its default the process ends silently as usual. */
 void cli_stdout_init(void);
 int cli_close_stdout(const char *cmd, int rc);
+/* "point" or "points" for n: counts in messages read "1 point", "2 points". */
+#define CLI_PL(n, word) ((n) == 1 ? word : word "s")
+
 /* "bpsim CMD: out of memory" on stderr; returns CLI_EXIT_NOMEM. */
 int cli_nomem(const char *cmd);
 

@@ -44,14 +44,19 @@ static int col_index(const bp_table *t, const char *name)
     return -1;
 }
 
-static int parse_list(const char *s, char items[][32], int max)
+/* Split a comma-separated list into items (each shorter than 32 characters, none
+ * empty); returns the count, or -1 (an empty list or item, a long item, more than max). */
+static int split_items(const char *s, char items[][32], int max)
 {
     int n = 0;
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", s);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok && n < max; tok = strtok_r(NULL, ",", &save))
-        snprintf(items[n++], 32, "%s", tok);
+    const char *p = s;
+    do {
+        size_t l = strcspn(p, ",");
+        if (!l || l >= 32 || n == max) return -1;
+        memcpy(items[n], p, l);
+        items[n++][l] = 0;
+        p += l;
+    } while (*p++ == ',');
     return n;
 }
 
@@ -77,60 +82,109 @@ static void compare_init(void *args)
     ((compare_args *)args)->models = "linear,delayed,coupled";
 }
 
+/* The delays of --delays (each checked like model.delay_s, with its range), or the
+ * case's; returns the count, or -1 with a message. */
+static int parse_delays(const char *delays, const bp_case *base, double *d)
+{
+    if (!delays) {
+        d[0] = base->delay_s;
+        return 1;
+    }
+    char items[MAX_VARIANTS][32];
+    int n = split_items(delays, items, MAX_VARIANTS);
+    if (n < 1) {
+        fprintf(stderr, "bpsim compare: --delays '%s': expected a comma-separated list of "
+                "delays in s, e.g. 0,1e-3,1e-2 (at most %d, none empty)\n", delays,
+                MAX_VARIANTS);
+        return -1;
+    }
+    for (int i = 0; i < n; ++i) {
+        bp_case c = *base;
+        bp_case_error e;
+        char set[64];
+        snprintf(set, sizeof set, "model.delay_s=%s", items[i]);
+        if (bp_case_set(&c, set, &e)) {
+            fprintf(stderr, "bpsim compare: --delays %s: %s = %s: %s\n", delays, e.key,
+                    e.value, e.message);
+            return -1;
+        }
+        d[i] = c.delay_s;
+    }
+    return n;
+}
+
+/* One variant per model of --models, the delayed model once per delay; each variant
+ * given once (its name is its output directory).  Returns 0, or -1 with a message. */
+static int parse_variants(const compare_args *a, const bp_case *base, variant *v, int *nv,
+                          int *ref)
+{
+    char models[8][32];
+    double d[MAX_VARIANTS];
+    int nm = split_items(a->models, models, 8), nd = parse_delays(a->delays, base, d);
+    if (nm < 1) {
+        fprintf(stderr, "bpsim compare: --models '%s': expected a comma-separated list of "
+                "linear, delayed, coupled (none empty)\n", a->models);
+        return -1;
+    }
+    if (nd < 1)
+        return -1;
+    for (int i = 0; i < nm; ++i) {
+        bp_model_type t;
+        if (!strcmp(models[i], "linear")) t = BP_MODEL_LINEAR;
+        else if (!strcmp(models[i], "delayed")) t = BP_MODEL_DELAYED;
+        else if (!strcmp(models[i], "coupled")) t = BP_MODEL_COUPLED;
+        else {
+            fprintf(stderr, "bpsim compare: --models: unknown model '%s' (allowed: linear, "
+                    "delayed, coupled)\n", models[i]);
+            return -1;
+        }
+        for (int k = 0; k < (t == BP_MODEL_DELAYED ? nd : 1); ++k) {
+            if (*nv == MAX_VARIANTS) {
+                fprintf(stderr, "bpsim compare: at most %d variants\n", MAX_VARIANTS);
+                return -1;
+            }
+            variant *x = &v[*nv];
+            x->type = t;
+            x->delay_s = t == BP_MODEL_DELAYED ? d[k] : 0.0;
+            if (t == BP_MODEL_DELAYED)
+                snprintf(x->name, sizeof x->name, "delayed_Dt%gs", x->delay_s);
+            else
+                snprintf(x->name, sizeof x->name, "%.31s", models[i]);
+            for (int j = 0; j < *nv; ++j)
+                if (!strcmp(v[j].name, x->name)) {
+                    fprintf(stderr, "bpsim compare: the variant %s is given twice (--models "
+                            "%s%s%s): give each model and delay once\n", x->name, a->models,
+                            a->delays ? " --delays " : "", a->delays ? a->delays : "");
+                    return -1;
+                }
+            if (t == BP_MODEL_COUPLED && *ref < 0)
+                *ref = *nv;
+            ++*nv;
+        }
+    }
+    if (a->delays && !strstr(a->models, "delayed")) {
+        fprintf(stderr, "bpsim compare: --delays %s needs the delayed model in --models %s\n",
+                a->delays, a->models);
+        return -1;
+    }
+    return 0;
+}
+
 static int compare_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
     (void)npos;
     const compare_args *a = args;
-    const char *models = a->models, *delays = a->delays, *out_dir = a->out_dir;
+    const char *out_dir = a->out_dir;
     bp_case base;
     if (cli_load_case(cmd->name, pos[0], a->n_set, a->set, 0, &base))
         return CLI_EXIT_BADINPUT;
-    char mlist[8][32], dlist[MAX_VARIANTS][32];
-    int nm = parse_list(models, mlist, 8), nd = 0;
-    double dvals[MAX_VARIANTS];
-    if (delays) {
-        nd = parse_list(delays, dlist, MAX_VARIANTS);
-        for (int i = 0; i < nd; ++i) {
-            char *end;
-            dvals[i] = strtod(dlist[i], &end);
-            if (*end || !(dvals[i] >= 0) || !isfinite(dvals[i])) {
-                fprintf(stderr, "bpsim compare: --delays %s: '%s' is not a delay >= 0 s\n",
-                        delays, dlist[i]);
-                return CLI_EXIT_BADINPUT;
-            }
-        }
-    } else {
-        nd = 1;
-        dvals[0] = base.delay_s;
-    }
     variant *v = calloc(MAX_VARIANTS, sizeof *v);
     if (!v)
         return cli_nomem("compare");
     int nv = 0, ref = -1, nomem = 0;
-    for (int i = 0; i < nm; ++i) {
-        bp_model_type t;
-        if (!strcmp(mlist[i], "linear")) t = BP_MODEL_LINEAR;
-        else if (!strcmp(mlist[i], "delayed")) t = BP_MODEL_DELAYED;
-        else if (!strcmp(mlist[i], "coupled")) t = BP_MODEL_COUPLED;
-        else {
-            fprintf(stderr, "bpsim compare: --models: unknown model '%s' (allowed: linear, "
-                    "delayed, coupled)\n", mlist[i]);
-            free(v);
-            return CLI_EXIT_BADINPUT;
-        }
-        int reps = t == BP_MODEL_DELAYED ? nd : 1;
-        for (int k = 0; k < reps && nv < MAX_VARIANTS; ++k) {
-            variant *x = &v[nv];
-            x->type = t;
-            x->delay_s = t == BP_MODEL_DELAYED ? dvals[k] : 0.0;
-            if (t == BP_MODEL_DELAYED)
-                snprintf(x->name, sizeof x->name, "delayed_Dt%gs", x->delay_s);
-            else
-                snprintf(x->name, sizeof x->name, "%.31s", mlist[i]);
-            if (t == BP_MODEL_COUPLED && ref < 0)
-                ref = nv;
-            ++nv;
-        }
+    if (parse_variants(a, &base, v, &nv, &ref)) {
+        free(v);
+        return CLI_EXIT_BADINPUT;
     }
     if (ref < 0)
         ref = 0;
@@ -250,10 +304,11 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
     } else {
         snprintf(path, sizeof path, "%s/compare.csv", dir);
         if (failures)
-            printf("bpsim compare: %d variants, %d failed (see above) -> %s\n", nv, failures,
+            printf("bpsim compare: %d %s, %d failed (see above) -> %s\n", nv,
+                   CLI_PL(nv, "variant"), failures,
                    path);
         else
-            printf("bpsim compare: %d variants -> %s\n", nv, path);
+            printf("bpsim compare: %d %s -> %s\n", nv, CLI_PL(nv, "variant"), path);
     }
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);

@@ -30,6 +30,8 @@
 typedef struct {
     const char *case_path, *out_dir, *rtol_spec, *methods, *solvers, *modes, *modes_key,
         *outputs;
+    char *case_text;        /* the case file, read once: every run parses these bytes */
+    size_t case_len;
     int n_set, no_plot;
     double atol_scale;      /* > 0: atol = atol_scale * rtol for every run; 0: the case's */
     const char *set[BP_MAX_SET];
@@ -140,7 +142,7 @@ static void do_run(const conv_args *a, conv_run *run, const char *modes_key)
     bp_case_error ce;
     memset(&run->r, 0, sizeof run->r);
     run->have = 0;
-    if (bp_case_load(a->case_path, n, sets, 0, &c, &ce)) {
+    if (bp_case_load_text(a->case_path, a->case_text, a->case_len, n, sets, 0, &c, &ce)) {
         snprintf(run->err, sizeof run->err, "input: %s%s%s: %s", ce.key, ce.value[0] ? " = " : "",
                  ce.value, ce.message);
         run->rc = CLI_EXIT_BADINPUT;
@@ -386,14 +388,37 @@ static void tb_printf(textbuf *t, const char *fmt, ...)
     }
 }
 
+static int converge_study(conv_args a);
+
+/* The case file is read once: the study's runs all parse the same bytes (a file edited
+ * meanwhile, or /dev/stdin, cannot give two cases). */
 static int converge_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
+    (void)cmd;
     (void)npos;
     conv_args a = *(const conv_args *)args;
     a.case_path = pos[0];
+    bp_case_error ce;
+    int rc = bp_case_read_text(a.case_path, &a.case_text, &a.case_len, &ce);
+    if (rc) {
+        fprintf(stderr, "bpsim converge: ");
+        bp_case_error_print(&ce, stderr);
+        return rc < 0 ? CLI_EXIT_NOMEM : CLI_EXIT_BADINPUT;
+    }
+    rc = converge_study(a);
+    free(a.case_text);
+    return rc;
+}
+
+static int converge_study(conv_args a)
+{
     bp_case c;
-    if (cli_load_case(cmd->name, a.case_path, a.n_set, a.set, 0, &c))
+    bp_case_error ce;
+    if (bp_case_load_text(a.case_path, a.case_text, a.case_len, a.n_set, a.set, 0, &c, &ce)) {
+        fprintf(stderr, "bpsim converge: ");
+        bp_case_error_print(&ce, stderr);
         return CLI_EXIT_BADINPUT;
+    }
     double rtols[MAX_LADDER];
     int n_rtol = parse_rtols(a.rtol_spec, rtols, MAX_LADDER);
     if (n_rtol < 1) {
@@ -621,9 +646,9 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
         fmt_num(sl, sizeof sl, slope, 4);
         tb_printf(&S, "%s,%s,%s,%s,%s,%d\n", w->study, w->method, w->solver, w->output, sl,
                   fitted);
-        tb_printf(&T, "#   %-5s %-6s %-6s %-12s vs %-5s: %7.3f  (%d points)\n", w->study,
+        tb_printf(&T, "#   %-5s %-6s %-6s %-12s vs %-5s: %7.3f  (%d %s)\n", w->study,
                   w->method, w->solver, w->output, !strcmp(w->study, "rtol") ? "rtol" : "modes",
-                  slope, fitted);
+                  slope, fitted, CLI_PL(fitted, "point"));
     }
     char dir[1100];
     if (a.out_dir) snprintf(dir, sizeof dir, "%s", a.out_dir);
@@ -637,8 +662,9 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
         rc = write_outputs(dir, &R, S.s, T.s);
     }
     if (!rc) {
-        printf("bpsim: converge %s: %d runs -> %s/converge.csv", c.name,
-               R.n / (n_out ? n_out : 1), dir);
+        int n_runs = R.n / (n_out ? n_out : 1);
+        printf("bpsim: converge %s: %d %s -> %s/converge.csv", c.name, n_runs,
+               CLI_PL(n_runs, "run"), dir);
         if (!a.no_plot && run_plot(dir) == 0)
             printf(", %s/work_precision.png", dir);
         else if (!a.no_plot)

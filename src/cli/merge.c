@@ -32,8 +32,9 @@ static int merge_main(const cli_command *cmd, int n, char **pos, void *args)
         fprintf(stderr, "bpsim merge: %s\n", err);
         return cli_exit(rc);
     }
-    fprintf(stderr, "bpsim: merged %ld points (%ld ok, %ld failed%s) from %d director%s in "
-            "%.3g s -> %s/sweep.csv\n", n_ok + n_failed, n_ok, n_failed,
+    fprintf(stderr, "bpsim: merged %ld %s (%ld ok, %ld failed%s) from %d director%s in "
+            "%.3g s -> %s/sweep.csv\n", n_ok + n_failed, CLI_PL(n_ok + n_failed, "point"),
+            n_ok, n_failed,
             n_missing ? ", some missing: partial" : "", n, n == 1 ? "y" : "ies",
             bp_sweep_now_s() - t0, out);
     return n_failed ? CLI_EXIT_SOLVER : CLI_EXIT_OK;

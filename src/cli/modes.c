@@ -24,8 +24,9 @@ typedef struct {
 static const cli_opt modes_opts[] = {
     CLI_OUTPUT(modes_args, out_dir, "also write the tables into DIR (CSV)"),
     CLI_SET(modes_args, set, n_set),
-    CLI_INT("modes", 0, modes_args, n_modes, "K", 1, 200,
-            "number of modes (default: the case's model.flex_modes, cable.modes, axial.modes)"),
+    CLI_INT("modes", 0, modes_args, n_modes, "K", 1, 5000,
+            "number of modes, as the key of the eigenset: model.flex_modes (1 to 200), with "
+            "--cable cable.modes, with --axial axial.modes (1 to 5000); default the case's"),
     CLI_FLAG("cable", 0, modes_args, cable, 1, "the cable + tip-mass eigenset"),
     CLI_FLAG("axial", 0, modes_args, axial, 1, "the coupled beam-cable extensional eigenset"),
     CLI_STR("kappa-o", 0, modes_args, kappa_spec, "A:B:N",
@@ -192,6 +193,11 @@ static int cmd_modes_sweep(const modes_args *a)
     }
     double ratio = isfinite(a->lc_over_lb) ? a->lc_over_lb : 1.0;
     int nm = a->n_modes ? a->n_modes : 3;
+    if (nm > 200) {
+        fprintf(stderr, "bpsim modes: --modes %d: out of range for the flexural modes of the "
+                "--kappa-o sweep (allowed: [1, 200], as model.flex_modes)\n", nm);
+        return CLI_EXIT_BADINPUT;
+    }
     static const char *const fixed[] = {"kappa_o", "mu_r"};
     static const char *const stem[] = {"w_tilde", "kappa_over_pi", "wL_over_wmx",
                                        "log10_yp_over_wmx"};
@@ -203,8 +209,8 @@ static int cmd_modes_sweep(const modes_args *a)
         const char *dir = a->out_dir ? a->out_dir : "out/modes-sweep";
         rc = write_table(&t, dir, "modes_sweep.csv");
         if (!rc)
-            printf("bpsim: %d points, mu_r = %g, %d modes -> %s/modes_sweep.csv\n", np,
-                   a->mu_r, nm, dir);
+            printf("bpsim: %d %s, mu_r = %g, %d %s -> %s/modes_sweep.csv\n", np,
+                   CLI_PL(np, "point"), a->mu_r, nm, CLI_PL(nm, "mode"), dir);
     }
     bp_table_free(&t);
     return rc;
@@ -224,7 +230,7 @@ static int cmd_modes_cable(const modes_args *a, const bp_case *c)
 {
     if (need_cable(c))
         return CLI_EXIT_BADINPUT;
-    int nm = a->n_modes ? a->n_modes : c->cable_modes;
+    int nm = c->cable_modes;
     bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
                           c->mass_kg, c->paper_projection};
     bp_cablemodes *m;
@@ -260,7 +266,7 @@ static int cmd_modes_axial(const modes_args *a, const bp_case *c)
 {
     if (need_cable(c))
         return CLI_EXIT_BADINPUT;
-    int nm = a->n_modes ? a->n_modes : c->axial_modes;
+    int nm = c->axial_modes;
     bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
                           c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
                           c->cable_length_m, c->mass_kg, c->paper_projection};
@@ -351,7 +357,7 @@ static void print_flex(const bp_case *c, const bp_flexmodes *m, const bp_table *
 /* bpsim modes CASE: the beam-pendulum eigenset (docs/models.md §2). */
 static int cmd_modes_flex(const modes_args *a, const bp_case *c)
 {
-    int nm = a->n_modes ? a->n_modes : c->flex_modes;
+    int nm = c->flex_modes;
     bp_flexmodes *m;
     int rc = flex_eigenset(c, nm, &m);
     if (rc)
@@ -379,29 +385,68 @@ static int cmd_modes_flex(const modes_args *a, const bp_case *c)
     return rc;
 }
 
+/* Load the case with --modes K applied as the key of the eigenset asked for (its range
+ * is the key's: model.flex_modes [1, 200], cable.modes and axial.modes [1, 5000]). */
+static int load_modes_case(const modes_args *a, const char *path, bp_case *c)
+{
+    const char *key = a->cable ? "cable.modes" : a->axial ? "axial.modes" : "model.flex_modes";
+    const char **sets = calloc((size_t)a->n_set + 1, sizeof *sets);
+    if (!sets)
+        return cli_nomem("modes");
+    char modes_set[64];
+    int n = a->n_set;
+    memcpy(sets, a->set, (size_t)n * sizeof *sets);
+    if (a->n_modes) {
+        snprintf(modes_set, sizeof modes_set, "%s=%d", key, a->n_modes);
+        sets[n++] = modes_set;
+    }
+    bp_case_error err;
+    int rc = bp_case_load(path, n, sets, 1, c, &err);
+    free(sets);
+    if (rc) {
+        if (a->n_modes && !strcmp(err.file, "--set") && !strcmp(err.key, key))
+            snprintf(err.file, sizeof err.file, "--modes");
+        fprintf(stderr, "bpsim modes: ");
+        bp_case_error_print(&err, stderr);
+        return CLI_EXIT_BADINPUT;
+    }
+    return 0;
+}
+
 static int modes_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
+    (void)cmd;
     const modes_args *a = args;
-    if (a->kappa_spec)
+    if (a->cable && a->axial) {
+        fprintf(stderr, "bpsim modes: give one of --cable, --axial\n");
+        return CLI_EXIT_BADINPUT;
+    }
+    if (a->kappa_spec) {
+        if (npos > 0 || a->cable || a->axial || a->n_set) {
+            fprintf(stderr, "bpsim modes: --kappa-o is the nondimensional sweep: it takes no "
+                    "case file, --set, --cable or --axial\n");
+            return CLI_EXIT_BADINPUT;
+        }
         return cmd_modes_sweep(a);
+    }
     if (npos < 1) {
         fprintf(stderr, "bpsim modes: a case file is needed, or --kappa-o A:B:N --mu-r M "
                 "(see bpsim modes --help)\n");
         return CLI_EXIT_BADINPUT;
     }
+    if (a->gravity || isfinite(a->lc_over_lb)) {
+        fprintf(stderr, "bpsim modes: --gravity and --lc-over-lb belong to the --kappa-o sweep; "
+                "a case file sets beam.gravity (--set beam.gravity=...)\n");
+        return CLI_EXIT_BADINPUT;
+    }
     bp_case c;
-    int rc = cli_load_case(cmd->name, pos[0], a->n_set, a->set, 1, &c);
+    int rc = load_modes_case(a, pos[0], &c);
     if (rc)
         return rc;
     if (a->cable)
         return cmd_modes_cable(a, &c);
     if (a->axial)
         return cmd_modes_axial(a, &c);
-    if (a->gravity || isfinite(a->lc_over_lb)) {
-        fprintf(stderr, "bpsim modes: --gravity and --lc-over-lb belong to the --kappa-o sweep; "
-                "a case file sets beam.gravity (--set beam.gravity=...)\n");
-        return CLI_EXIT_BADINPUT;
-    }
     return cmd_modes_flex(a, &c);
 }
 

@@ -144,13 +144,15 @@ static int parse_opt(const cli_command *cmd, int argc, char **argv, int *i, void
     }
     if (!v) {
         if (*i + 1 >= argc) {
+            /* say what is missing: the value's name, its range, what the option does */
             char range[96] = "";
             if (o->kind != CLI_K_STR && o->kind != CLI_K_LIST) {
                 range_text(o, range + 2, sizeof range - 3);
                 memcpy(range, " (", 2);
                 strcat(range, ")");
             }
-            snprintf(err, errlen, "%s needs %s%s", label, o->metavar, range);
+            snprintf(err, errlen, "%s needs a value, %s%s: %s", label, o->metavar, range,
+                     o->help);
             return -1;
         }
         v = argv[++*i];

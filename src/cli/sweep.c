@@ -127,8 +127,8 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
                        .progress = a.progress >= 0 ? a.progress : isatty(STDERR_FILENO)};
     int rc = 0;
     if (a.point >= p.n_points) {
-        if (loud) fprintf(stderr, "bpsim sweep: --point %ld: the sweep has %ld points (0 to %ld)\n",
-                          a.point, p.n_points, p.n_points - 1);
+        if (loud) fprintf(stderr, "bpsim sweep: --point %ld: the sweep has %ld %s (0 to %ld)\n",
+                          a.point, p.n_points, CLI_PL(p.n_points, "point"), p.n_points - 1);
         rc = CLI_EXIT_BADINPUT;
         goto done;
     }
@@ -136,8 +136,8 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
         if (rank == 0) {
             rc = bp_sweep_store_open(dir, &p, err, sizeof err);
             if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
-            else printf("bpsim: sweep plan: %ld points (fingerprint %s) -> %s/plan.csv\n",
-                        p.n_points, p.fingerprint, dir);
+            else printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n",
+                        p.n_points, CLI_PL(p.n_points, "point"), p.fingerprint, dir);
         }
         goto done;
     }
@@ -173,9 +173,10 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
     if (rank != 0)
         goto done;
     if (rc >= 128) {
-        fprintf(stderr, "bpsim: sweep %s interrupted by signal %d (%s): %ld of %ld points are "
+        fprintf(stderr, "bpsim: sweep %s interrupted by signal %d (%s): %ld of %ld %s "
                 "stored in %s/points; run the same command with --resume to continue\n",
-                p.case_name, rc - 128, strsignal(rc - 128), st.skipped + st.run, st.selected, dir);
+                p.case_name, rc - 128, strsignal(rc - 128), st.skipped + st.run, st.selected,
+                st.selected == 1 ? "point is" : "points are", dir);
         goto done;
     }
     if (rc) {
@@ -195,14 +196,16 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
             goto done;
         }
         failed = n_failed;
-        fprintf(stderr, "bpsim: sweep %s: %ld points (%ld resumed, %ld run, %ld failed) in "
+        fprintf(stderr, "bpsim: sweep %s: %ld %s (%ld resumed, %ld run, %ld failed) in "
                 "%.3g s, %.4g points/s on %d %s%s -> %s/sweep.csv\n", p.case_name, st.selected,
+                CLI_PL(st.selected, "point"),
                 st.skipped, st.run, failed, st.wall_s, rate, workers,
                 size > 1 ? "MPI compute rank" : "worker", workers == 1 ? "" : "s", dir);
     } else if (a.shard_n) {
-        fprintf(stderr, "bpsim: sweep %s shard %d/%d: %ld points (%ld resumed, %ld run, %ld "
+        fprintf(stderr, "bpsim: sweep %s shard %d/%d: %ld %s (%ld resumed, %ld run, %ld "
                 "failed) in %.3g s -> %s/points/ (join the shards with bpsim merge)\n",
-                p.case_name, a.shard_k, a.shard_n, st.selected, st.skipped, st.run, failed,
+                p.case_name, a.shard_k, a.shard_n, st.selected, CLI_PL(st.selected, "point"),
+                st.skipped, st.run, failed,
                 st.wall_s, dir);
     } else {
         fprintf(stderr, "bpsim: sweep %s point %ld: %s%s -> %s/points/p%08ld.csv\n",
