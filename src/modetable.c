@@ -13,7 +13,7 @@ const char *const bp_modetable_cable_units[5] = {"1", "rad/s", "1", "kg", "s^2"}
 static const char *const axial_cols[4] = {"mode", "omega_rad_s", "Njj", "Nbj"};
 const char *const bp_modetable_axial_units[4] = {"1", "rad/s", "kg", "s^2"};
 
-static void flex_row(const bp_flexmodes *m, int j, double *row)
+void bp_modetable_flex_row(const bp_flexmodes *m, int j, double *row)
 {
     row[0] = j + 1;
     row[1] = m->omega_rad_s[j];
@@ -86,7 +86,7 @@ int bp_modetable_flex(const bp_case *c, int n_modes, bp_table *modes, bp_table *
     int rc = bp_table_init(modes, 8, flex_cols);
     for (int j = 0; j < nm && !rc; ++j) {
         double row[8];
-        flex_row(m, j, row);
+        bp_modetable_flex_row(m, j, row);
         rc = bp_table_add_row(modes, row);
     }
     if (!rc && shapes)

@@ -19,6 +19,9 @@ extern const char *const bp_modetable_flex_units[8];
 extern const char *const bp_modetable_cable_units[5];
 extern const char *const bp_modetable_axial_units[4];
 
+/* Row j of modes.csv (8 values) from the eigenset m. */
+void bp_modetable_flex_row(const bp_flexmodes *m, int j, double *row);
+
 /* The beam-pendulum eigenset of c (n_modes 0: model.flex_modes) as modes.csv's table and,
  * when shapes is not NULL, shapes.csv's (x_m at output.shape_points stations, then the
  * pendulum mass at x = lb + lc).  *set (when not NULL) receives the eigenset, to be freed

@@ -11,6 +11,7 @@
 #include "bpsim/axialmodes.h"
 #include "bpsim/cablemodes.h"
 #include "bpsim/flexmodes.h"
+#include "bpsim/modetable.h"
 #include "bpsim/table.h"
 #include "cli/cli.h"
 
@@ -47,22 +48,6 @@ static void modes_init(void *args)
 {
     ((modes_args *)args)->mu_r = NAN;
     ((modes_args *)args)->lc_over_lb = NAN;
-}
-
-static const char *const mode_cols[] = {"mode",     "omega_rad_s",       "w_tilde",
-                                        "kappa_over_pi", "wL_over_wmx",
-                                        "log10_yp_over_wmx", "Njj", "Nbj"};
-
-static void mode_row(const bp_flexmodes *m, int j, double *row)
-{
-    row[0] = j + 1;
-    row[1] = m->omega_rad_s[j];
-    row[2] = m->w_tilde[j];
-    row[3] = m->kappa[j] / M_PI;
-    row[4] = m->psi_tip[j];
-    row[5] = m->p.pendulum ? log10(fabs(m->Y_m[j])) : -INFINITY;
-    row[6] = m->Njj_kg[j];
-    row[7] = m->Nbj_kg[j];
 }
 
 static int parse_range(const char *spec, double *a, double *b, int *n)
@@ -156,7 +141,7 @@ static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, in
         row[1] = mu_r;
         for (int j = 0; j < nm; ++j) {
             double mr[8];
-            mode_row(m, j, mr);
+            bp_modetable_flex_row(m, j, mr);
             memcpy(row + 2 + 4 * j, mr + 2, 4 * sizeof(double));
         }
         bp_flexmodes_free(m);
@@ -216,125 +201,63 @@ static int cmd_modes_sweep(const modes_args *a)
     return rc;
 }
 
-static int need_cable(const bp_case *c)
+/* A table of modetable.c (rc: its return) or the exit status of its failure. */
+static int table_status(int rc, const char *err)
 {
-    if (isfinite(c->EA_N) && isfinite(c->cable_density_kg_m3) && c->mass_kg > 0)
-        return 0;
-    fprintf(stderr, "bpsim: %s: cable modes need cable.EA_N, cable.density_kg_m3 and "
-            "pendulum.mass_kg\n", c->path);
-    return CLI_EXIT_BADINPUT;
+    if (rc < 0)
+        return cli_nomem("modes");
+    if (rc)
+        fprintf(stderr, "bpsim: %s\n", err);
+    return cli_exit(rc);
 }
 
 /* bpsim modes CASE --cable: the cable + tip-mass eigenset (docs/models.md §4). */
 static int cmd_modes_cable(const modes_args *a, const bp_case *c)
 {
-    if (need_cable(c))
-        return CLI_EXIT_BADINPUT;
-    int nm = c->cable_modes;
-    bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
-                          c->mass_kg, c->paper_projection};
-    bp_cablemodes *m;
-    if (bp_cablemodes_create(&cp, nm, &m)) {
-        fprintf(stderr, "bpsim: %s: the cable eigenset could not be computed\n", c->path);
-        return CLI_EXIT_SOLVER;
-    }
-    static const char *const cols[] = {"mode", "omega_rad_s", "k_lc", "Njj", "Nbj"};
     bp_table t;
-    int rc = bp_table_init(&t, 5, cols) ? cli_nomem("modes") : 0;
-    for (int j = 0; j < nm && !rc; ++j) {
-        double row[5] = {j + 1, m->omega_rad_s[j], m->k_lc[j], m->Njj_kg[j], m->Nbj_s2[j]};
-        if (bp_table_add_row(&t, row))
-            rc = cli_nomem("modes");
-    }
+    bp_cablemodes *m = NULL;
+    char err[1024];
+    memset(&t, 0, sizeof t);
+    int rc = table_status(bp_modetable_cable(c, 0, &t, &m, err, sizeof err), err);
     if (!rc) {
         printf("# cable modes of %s: rho_c Ac lc/mp = %.6g, c = %.6g m/s, N_cbj %s\n", c->name,
                m->mass_ratio, m->wave_speed_m_s,
                c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
         printf("%4s %14s %12s %12s %14s\n", "mode", "omega_rad_s", "k_lc", "Njj_kg", "Nbj_s2");
-        for (int j = 0; j < nm; ++j)
-            printf("%4d %14.8g %12.8f %12.6g %14.6g\n", j + 1, bp_table_at(&t, j, 1),
+        for (long j = 0; j < t.nrows; ++j)
+            printf("%4ld %14.8g %12.8f %12.6g %14.6g\n", j + 1, bp_table_at(&t, j, 1),
                    bp_table_at(&t, j, 2), bp_table_at(&t, j, 3), bp_table_at(&t, j, 4));
         rc = a->out_dir ? write_table(&t, a->out_dir, "cable_modes.csv") : 0;
     }
     bp_table_free(&t);
-    bp_cablemodes_free(m);
+    if (m)
+        bp_cablemodes_free(m);
     return rc;
 }
 
 /* bpsim modes CASE --axial: the coupled beam-cable extensional eigenset (docs/models.md §5). */
 static int cmd_modes_axial(const modes_args *a, const bp_case *c)
 {
-    if (need_cable(c))
-        return CLI_EXIT_BADINPUT;
-    int nm = c->axial_modes;
-    bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
-                          c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
-                          c->cable_length_m, c->mass_kg, c->paper_projection};
-    bp_axialmodes *m;
-    if (bp_axialmodes_create(&ap, nm, &m)) {
-        fprintf(stderr, "bpsim: %s: the extensional eigenset could not be computed\n", c->path);
-        return CLI_EXIT_SOLVER;
-    }
-    static const char *const cols[] = {"mode", "omega_rad_s", "Njj", "Nbj"};
     bp_table t;
-    int rc = bp_table_init(&t, 4, cols) ? cli_nomem("modes") : 0;
-    for (int j = 0; j < nm && !rc; ++j) {
-        double row[4] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j], m->Nbj_s2[j]};
-        if (bp_table_add_row(&t, row))
-            rc = cli_nomem("modes");
-    }
+    bp_axialmodes *m = NULL;
+    char err[1024];
+    memset(&t, 0, sizeof t);
+    int rc = table_status(bp_modetable_axial(c, 0, &t, &m, err, sizeof err), err);
     if (!rc) {
         printf("# coupled beam-cable extensional modes of %s: EbAb = %.6g N, N_ebj %s\n",
                c->name, m->bar_EA_N,
                c->paper_projection ? "as printed (no mass term)" : "corrected (with mp)");
         printf("%4s %14s %12s %14s %12s\n", "mode", "omega_rad_s", "Njj_kg", "Nbj_s2",
                "bar_share");
-        for (int j = 0; j < nm; ++j)
-            printf("%4d %14.8g %12.6g %14.6g %12.4f\n", j + 1, bp_table_at(&t, j, 1),
+        for (long j = 0; j < t.nrows; ++j)
+            printf("%4ld %14.8g %12.6g %14.6g %12.4f\n", j + 1, bp_table_at(&t, j, 1),
                    bp_table_at(&t, j, 2), bp_table_at(&t, j, 3), m->bar_mass_fraction[j]);
         rc = a->out_dir ? write_table(&t, a->out_dir, "axial_modes.csv") : 0;
     }
     bp_table_free(&t);
-    bp_axialmodes_free(m);
+    if (m)
+        bp_axialmodes_free(m);
     return rc;
-}
-
-/* The beam-pendulum eigenset of case c (nm modes) into *m; 0 or an exit status. */
-static int flex_eigenset(const bp_case *c, int nm, bp_flexmodes **m)
-{
-    *m = NULL;
-    if (!c->nondimensional && !isfinite(c->EI_Nm2)) {
-        fprintf(stderr, "bpsim: %s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
-                "modes (use --cable or --axial for the axial subsystems)\n", c->path);
-        return CLI_EXIT_BADINPUT;
-    }
-    bp_flex_params fp;
-    bp_case_flex_params(c, 1, 0, &fp);          /* beam.gravity included (docs/gravity.md) */
-    int rc = bp_flexmodes_create(&fp, nm, m);
-    if (rc) {
-        fprintf(stderr, "bpsim: %s: the eigenset could not be computed\n", c->path);
-        return CLI_EXIT_SOLVER;
-    }
-    return 0;
-}
-
-/* The mode shapes sampled at np points along the beam, then the pendulum mass at
- * x = lb + lc (amplitude Y_j), into sh; returns 0 or CLI_EXIT_NOMEM. */
-static int shape_rows(const bp_flexmodes *m, int nm, int np, bp_table *sh)
-{
-    static const char *const fixed[] = {"x_m"};
-    static const char *const stem[] = {"psi"};
-    double *row = calloc((size_t)nm + 1, sizeof(double));
-    int rc = !row || table_named(sh, 1, fixed, 1, stem, nm) ? -1 : 0;
-    double L = m->p.length_m;
-    for (int i = 0; i <= np && !rc; ++i) {
-        row[0] = i < np ? L * i / (np - 1) : L + m->p.cable_length_m;
-        for (int j = 0; j < nm; ++j)
-            row[j + 1] = i < np ? bp_flexmodes_psi(m, j, row[0], 0) : m->Y_m[j];
-        rc = bp_table_add_row(sh, row);
-    }
-    free(row);
-    return rc ? cli_nomem("modes") : 0;
 }
 
 static void print_flex(const bp_case *c, const bp_flexmodes *m, const bp_table *t)
@@ -354,25 +277,17 @@ static void print_flex(const bp_case *c, const bp_flexmodes *m, const bp_table *
     }
 }
 
-/* bpsim modes CASE: the beam-pendulum eigenset (docs/models.md §2). */
+/* bpsim modes CASE: the beam-pendulum eigenset (docs/models.md §2), its tables from
+ * modetable.c (the same as the public interface's bpsim_modes). */
 static int cmd_modes_flex(const modes_args *a, const bp_case *c)
 {
-    int nm = c->flex_modes;
-    bp_flexmodes *m;
-    int rc = flex_eigenset(c, nm, &m);
-    if (rc)
-        return rc;
+    bp_flexmodes *m = NULL;
     bp_table t, sh;
+    char err[1024];
+    memset(&t, 0, sizeof t);
     memset(&sh, 0, sizeof sh);
-    rc = bp_table_init(&t, 8, mode_cols) ? cli_nomem("modes") : 0;
-    for (int j = 0; j < nm && !rc; ++j) {
-        double row[8];
-        mode_row(m, j, row);
-        if (bp_table_add_row(&t, row))
-            rc = cli_nomem("modes");
-    }
-    if (!rc && a->out_dir)
-        rc = shape_rows(m, nm, c->shape_points, &sh);
+    int rc = table_status(bp_modetable_flex(c, 0, &t, a->out_dir ? &sh : NULL, &m,
+                                            err, sizeof err), err);
     if (!rc) {
         print_flex(c, m, &t);
         static const char *const names[] = {"modes.csv", "shapes.csv"};
@@ -381,7 +296,8 @@ static int cmd_modes_flex(const modes_args *a, const bp_case *c)
     }
     bp_table_free(&sh);
     bp_table_free(&t);
-    bp_flexmodes_free(m);
+    if (m)
+        bp_flexmodes_free(m);
     return rc;
 }
 
