@@ -201,14 +201,39 @@ static int refine_step(const bp_dde *d, bp_solver *s, double a, double b, double
     }
 }
 
-int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const double *y0,
-                     double t_end, int n_out, const double *t_out, double *y_out,
-                     bp_dde_stats *st, char *err, size_t errlen)
-{
+/* Everything one bp_dde_integrate call shares between its steps. */
+typedef struct {
+    const bp_dde *d;
+    const bp_ode *ode;
+    int n, m;                        /* state size, history width                        */
+    double t_end;
+    int n_out;
+    const double *t_out;
+    double *y_out;
+    char *err;
+    size_t errlen;
+    bp_solver_opts opts;             /* the caller's, the step capped at the delay       */
+    double dmin;                     /* shortest positive delay (s); INFINITY: none      */
+    double *bt;                      /* breaking points and their source (-1: propagated) */
+    int *bsrc, nb, ib;
+    double *y, *ydot, *scratch, *z, *zd;
+    dde_work w;
+    double hist_rtol, hist_atol;
+    int halvings;
+    bp_solver *s;
+    int io;                          /* next output                                      */
+    long steps_since_out;
+    int land_out;                    /* the solver stops on every output time (ERK)      */
+    double land_tol;
     bp_dde_stats stats;
-    memset(&stats, 0, sizeof stats);
-    const bp_ode *ode = d->ode;
-    int n = ode->n, rc = 0;
+} dde_run;
+
+/* The arguments' preconditions; *dmin = the shortest positive delay (INFINITY: none);
+ * 0 or -1 (message in err). */
+static int check_args(const bp_dde *d, double t0, double t_end, int n_out, const double *t_out,
+                      double *dmin, char *err, size_t errlen)
+{
+    int n = d->ode->n;
     if (!d->hist || (!d->store && d->hist->m != n))
         return fail(err, errlen, "bp_dde: no history, or z = y with hist->m != n", t0);
     if (!(t_end > t0))
@@ -217,205 +242,250 @@ int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const 
         if (!(t_out[i] >= t0 && t_out[i] <= t_end) || (i > 0 && t_out[i] < t_out[i - 1]))
             return fail(err, errlen, "bp_dde: output times must be non-decreasing in "
                                      "[t0, t_end]", t_out[i]);
-    double dmin = INFINITY, dmax = 0.0;
+    double dmax = 0.0;
+    *dmin = INFINITY;
     for (int i = 0; i < d->n_delays; ++i)
         if (d->delays_s[i] > 0.0) {
-            dmin = fmin(dmin, d->delays_s[i]);
+            *dmin = fmin(*dmin, d->delays_s[i]);
             dmax = fmax(dmax, d->delays_s[i]);
         }
     if (dmax > d->hist->max_delay_s * (1.0 + BP_HISTORY_TIME_TOL))
         return fail(err, errlen, "bp_dde: a delay exceeds the history's max_delay_s", t0);
-    bp_solver_opts opts = *o;
-    if (!d->no_step_cap && isfinite(dmin)) {
-        opts.max_step_s = opts.max_step_s > 0.0 ? fmin(opts.max_step_s, dmin) : dmin;
-        stats.step_cap_s = opts.max_step_s;
-    }
+    return 0;
+}
 
-    double *bt = NULL;
-    int *bsrc = NULL, nb = 0;
-    if (bp_dde_breakpoints(t0, t_end, d->n_delays, d->delays_s,
-                           d->order > 0 ? d->order : BP_DDE_DEFAULT_ORDER, d->n_sources,
-                           d->sources_s, &bt, &bsrc, &nb))
-        return fail(err, errlen, "bp_dde: cannot build the breaking points", t0);
-    int m = d->hist->m;
-    double *y = malloc((size_t)n * sizeof(double)), *ydot = malloc((size_t)n * sizeof(double));
-    double *scratch = calloc((size_t)(3 * n + 8 * m), sizeof(double));
-    double *z = scratch ? scratch + 3 * n : NULL, *zd = z ? z + m : NULL;
-    dde_work w = {0};
-    if (scratch) {
-        w.yw = scratch + n;
-        w.ydw = scratch + 2 * n;
-        w.zw = z + 2 * m;
-        w.zdw = z + 3 * m;
-        w.zh = z + 4 * m;
-        w.zb = z + 5 * m;
-        w.zdb = z + 6 * m;
-        w.zscale = z + 7 * m;
+/* The state and history scratch (one block) and the history check's tolerances; 0 or -1. */
+static int alloc_work(dde_run *R)
+{
+    const bp_dde *d = R->d;
+    int n = R->n, m = R->m;
+    R->y = malloc((size_t)n * sizeof(double));
+    R->ydot = malloc((size_t)n * sizeof(double));
+    R->scratch = calloc((size_t)(3 * n + 8 * m), sizeof(double));
+    double *z = R->scratch ? R->scratch + 3 * n : NULL;
+    R->z = z;
+    R->zd = z ? z + m : NULL;
+    if (R->scratch) {
+        R->w.yw = R->scratch + n;
+        R->w.ydw = R->scratch + 2 * n;
+        R->w.zw = z + 2 * m;
+        R->w.zdw = z + 3 * m;
+        R->w.zh = z + 4 * m;
+        R->w.zb = z + 5 * m;
+        R->w.zdb = z + 6 * m;
+        R->w.zscale = z + 7 * m;
     }
-    w.auto_atol = d->store && !(d->hist_atol > 0.0);
-    double hist_rtol = d->hist_rtol > 0.0 ? d->hist_rtol : o->rtol;
-    double hist_atol = d->hist_atol > 0.0 ? d->hist_atol : o->atol;
-    int halvings = d->hist_max_halvings == 0 ? BP_DDE_DEFAULT_HALVINGS : d->hist_max_halvings;
-    bp_solver *s = NULL;
-    if (!y || !ydot || !scratch) {
-        rc = fail(err, errlen, "bp_dde: no memory", t0);
-        goto done;
-    }
-    memcpy(y, y0, (size_t)n * sizeof(double));
+    R->w.auto_atol = d->store && !(d->hist_atol > 0.0);
+    R->hist_rtol = d->hist_rtol > 0.0 ? d->hist_rtol : R->opts.rtol;
+    R->hist_atol = d->hist_atol > 0.0 ? d->hist_atol : R->opts.atol;
+    R->halvings = d->hist_max_halvings == 0 ? BP_DDE_DEFAULT_HALVINGS : d->hist_max_halvings;
+    return R->y && R->ydot && R->scratch ? 0 : -1;
+}
 
+/* y = y0, the right limit z'(t0+) pushed, the solver created, the outputs at t0 served and
+ * the first stop set; 0 or an error code (message in err). */
+static int start(dde_run *R, double t0, const double *y0)
+{
+    const bp_dde *d = R->d;
+    const bp_ode *ode = R->ode;
+    int n = R->n, rc;
+    memcpy(R->y, y0, (size_t)n * sizeof(double));
     /* the right limit at t0: z'(t0+) from the RHS, which reads the initial function */
-    if (ode->rhs(t0, y, ydot, ode->user) || push_state(d, t0, y, ydot, z, zd)) {
-        rc = fail(err, errlen, "bp_dde: RHS or history push failed at the initial time", t0);
-        goto done;
+    if (ode->rhs(t0, R->y, R->ydot, ode->user) || push_state(d, t0, R->y, R->ydot, R->z, R->zd))
+        return fail(R->err, R->errlen, "bp_dde: RHS or history push failed at the initial "
+                    "time", t0);
+    R->stats.slope_rhs_evals++;
+    if ((rc = bp_solver_create(ode, &R->opts, t0, R->y, &R->s, R->err, R->errlen)))
+        return rc;
+    for (; R->io < R->n_out && R->t_out[R->io] == t0; ++R->io) {
+        if (R->y_out)
+            memcpy(R->y_out + (size_t)R->io * (size_t)n, R->y, (size_t)n * sizeof(double));
+        if (d->output && d->output(t0, R->y, d->output_user))
+            return fail(R->err, R->errlen, "bp_dde: output callback failed", t0);
     }
-    stats.slope_rhs_evals++;
-    if ((rc = bp_solver_create(ode, &opts, t0, y, &s, err, errlen)))
-        goto done;
-    int io = 0;
-    for (; io < n_out && t_out[io] == t0; ++io) {
-        if (y_out)
-            memcpy(y_out + (size_t)io * (size_t)n, y, (size_t)n * sizeof(double));
-        if (d->output && d->output(t0, y, d->output_user)) {
-            rc = fail(err, errlen, "bp_dde: output callback failed", t0);
-            goto done;
-        }
-    }
-
-    int ib = 0;
-    long steps_since_out = 0;
     /* a solver whose dense output is of lower order than its steps (ERK) also stops on
      * every output time: the outputs are then step values, not interpolated */
-    int land_out = bp_solver_lands_on_outputs(s);
-    double land_tol = BP_HISTORY_TIME_TOL * fmax(1.0, fabs(t_end));   /* as in next_stop */
-    if (land_out)
-        halvings = 0;     /* no dense output of the step's order to check the history by */
-    double t = t0, stop = next_stop(nb, bt, 0, t_end, land_out, n_out, t_out, io);
-    bp_solver_set_stop(s, stop);
-    while (t < t_end) {
-        double tn;
-        /* tout = stop: after a (re-)init CVODE's first-step estimate probes at most a
-         * tenth of the way there, i.e. inside the delay */
-        /* ERK's stages land on the stop itself (CVODE's outputs are unchanged: +inf) */
-        if (land_out)
-            bp_history_set_left_after(d->hist, isfinite(dmin) ? t - dmin : INFINITY);
-        if ((rc = bp_solver_advance(s, stop, 1, &tn, y, err, errlen)))
-            goto done;
-        if (!(tn > t)) {
-            rc = fail(err, errlen, "bp_dde: CVODE made no progress", t);
-            goto done;
-        }
-        stats.steps++;
-        /* one-step mode never meets CVODE's per-call step limit: apply max_steps here, per
-         * output interval, with the same message as the CV_NORMAL path */
-        if (++steps_since_out > o->max_steps) {
-            if (err)
-                snprintf(err, errlen, "CVODE failed with CV_TOO_MUCH_WORK at t = %.9g s "
-                         "(more than solver.max_steps = %ld steps since the last output); "
-                         "hint: raise solver.max_steps, add modal damping "
-                         "(beam.damping_ratio), or use fewer modes", tn, o->max_steps);
-            rc = -1;
-            goto done;
-        }
-        stats.max_step_s = fmax(stats.max_step_s, tn - t);
-        int landed = (tn == stop) && ib < nb && tn == bt[ib];   /* on a breaking point */
-        int src = landed ? bsrc[ib] : -1;
-        /* z' at the accepted point: CVODE's slope for a source (the left limit there) */
-        if (src >= 0 || d->slope_from_dky) {
-            if (bp_solver_dky(s, tn, 1, ydot)) {
-                rc = fail(err, errlen, "bp_dde: CVodeGetDky(t, 1) failed", tn);
-                goto done;
-            }
-        } else {
-            stats.slope_rhs_evals++;
-            if (ode->rhs(tn, y, ydot, ode->user)) {
-                rc = fail(err, errlen, "bp_dde: RHS failed at an accepted step", tn);
-                goto done;
-            }
-        }
-        if (push_state(d, tn, y, ydot, z, zd)) {
-            rc = fail(err, errlen, "bp_dde: history push failed", tn);
-            goto done;
-        }
-        if (halvings > 0) {
-            memcpy(w.zb, d->store ? z : y, (size_t)m * sizeof(double));
-            memcpy(w.zdb, d->store ? zd : ydot, (size_t)m * sizeof(double));
-            for (int i = 0; i < m; ++i)
-                w.zscale[i] = fmax(w.zscale[i], fabs(w.zb[i]));
-            if (refine_step(d, s, t, tn, hist_rtol, hist_atol, halvings, &w, &stats)) {
-                rc = fail(err, errlen, "bp_dde: interpolation check failed", tn);
-                goto done;
-            }
-        }
-        /* landing on the outputs, one within round-off after a stop is served there */
-        for (; io < n_out && t_out[io] <= tn + (land_out ? land_tol : 0.0); ++io) {
-            double *row = y_out ? y_out + (size_t)io * (size_t)n : scratch;
-            if (t_out[io] >= tn)
-                memcpy(row, y, (size_t)n * sizeof(double));
-            else if (bp_solver_dky(s, t_out[io], 0, row)) {
-                rc = fail(err, errlen, "bp_dde: CVodeGetDky(t_out, 0) failed", t_out[io]);
-                goto done;
-            }
-            if (d->output && d->output(t_out[io], row, d->output_user)) {
-                rc = fail(err, errlen, "bp_dde: output callback failed", t_out[io]);
-                goto done;
-            }
-            steps_since_out = 0;
-        }
-        t = tn;
-        if (landed) {
-            stats.breaks_hit++;
-            bp_history_mark_break(d->hist);
-            if (src >= 0) {
-                if (d->at_source && d->at_source(src, t, y, d->source_user)) {
-                    rc = fail(err, errlen, "bp_dde: at_source failed", t);
-                    goto done;
-                }
-                if (bp_solver_reinit(s, t, y)) {
-                    rc = fail(err, errlen, "bp_dde: CVodeReInit failed", t);
-                    goto done;
-                }
-                stats.reinits++;
-                stats.slope_rhs_evals++;
-                /* the right limit at the source (z may jump too if at_source changed y) */
-                if (ode->rhs(t, y, ydot, ode->user) || push_state(d, t, y, ydot, z, zd)) {
-                    rc = fail(err, errlen, "bp_dde: RHS or push failed after the re-init", t);
-                    goto done;
-                }
-            } else if (!d->no_reinit_at_breaks) {
-                if (bp_solver_reinit(s, t, y)) {
-                    rc = fail(err, errlen, "bp_dde: CVodeReInit failed", t);
-                    goto done;
-                }
-                stats.reinits++;
-                /* ERK: the slope pushed at the break was the left limit (its stages read
-                 * the left side of a jump of z there); push the right one too, as at a
-                 * source, so the interval after the break has its own slope */
-                if (land_out) {
-                    bp_history_set_left_after(d->hist, INFINITY);
-                    stats.slope_rhs_evals++;
-                    if (ode->rhs(t, y, ydot, ode->user) || push_state(d, t, y, ydot, z, zd)) {
-                        rc = fail(err, errlen, "bp_dde: RHS or push failed at a break", t);
-                        goto done;
-                    }
-                }
-            }
-            ++ib;
-        }
-        stop = next_stop(nb, bt, ib, t_end, land_out, n_out, t_out, io);
-        if (t < t_end)
-            bp_solver_set_stop(s, stop);   /* SUNDIALS 6.4 forgets it after each stop */
+    R->land_out = bp_solver_lands_on_outputs(R->s);
+    R->land_tol = BP_HISTORY_TIME_TOL * fmax(1.0, fabs(R->t_end));   /* as in next_stop */
+    if (R->land_out)
+        R->halvings = 0;  /* no dense output of the step's order to check the history by */
+    bp_solver_set_stop(R->s, next_stop(R->nb, R->bt, 0, R->t_end, R->land_out, R->n_out,
+                                       R->t_out, R->io));
+    return 0;
+}
+
+/* Push the accepted point (tn, z, z'), z' from CVODE's slope at a source (the left limit
+ * there) or on request, else from the RHS; then check the history on [t, tn]; 0 or -1. */
+static int push_step(dde_run *R, double t, double tn, int src)
+{
+    const bp_dde *d = R->d;
+    const bp_ode *ode = R->ode;
+    int m = R->m;
+    if (src >= 0 || d->slope_from_dky) {
+        if (bp_solver_dky(R->s, tn, 1, R->ydot))
+            return fail(R->err, R->errlen, "bp_dde: CVodeGetDky(t, 1) failed", tn);
+    } else {
+        R->stats.slope_rhs_evals++;
+        if (ode->rhs(tn, R->y, R->ydot, ode->user))
+            return fail(R->err, R->errlen, "bp_dde: RHS failed at an accepted step", tn);
     }
-done:
-    if (s) {
-        bp_solver_get_stats(s, &stats.solver);
-        bp_solver_free(s);
+    if (push_state(d, tn, R->y, R->ydot, R->z, R->zd))
+        return fail(R->err, R->errlen, "bp_dde: history push failed", tn);
+    if (R->halvings > 0) {
+        memcpy(R->w.zb, d->store ? R->z : R->y, (size_t)m * sizeof(double));
+        memcpy(R->w.zdb, d->store ? R->zd : R->ydot, (size_t)m * sizeof(double));
+        for (int i = 0; i < m; ++i)
+            R->w.zscale[i] = fmax(R->w.zscale[i], fabs(R->w.zb[i]));
+        if (refine_step(d, R->s, t, tn, R->hist_rtol, R->hist_atol, R->halvings, &R->w,
+                        &R->stats))
+            return fail(R->err, R->errlen, "bp_dde: interpolation check failed", tn);
+    }
+    return 0;
+}
+
+/* Serve the outputs up to tn (one within round-off after a stop is served there when the
+ * solver lands on its outputs); 0 or -1. */
+static int serve_outputs(dde_run *R, double tn)
+{
+    const bp_dde *d = R->d;
+    int n = R->n;
+    for (; R->io < R->n_out && R->t_out[R->io] <= tn + (R->land_out ? R->land_tol : 0.0);
+         ++R->io) {
+        double to = R->t_out[R->io];
+        double *row = R->y_out ? R->y_out + (size_t)R->io * (size_t)n : R->scratch;
+        if (to >= tn)
+            memcpy(row, R->y, (size_t)n * sizeof(double));
+        else if (bp_solver_dky(R->s, to, 0, row))
+            return fail(R->err, R->errlen, "bp_dde: CVodeGetDky(t_out, 0) failed", to);
+        if (d->output && d->output(to, row, d->output_user))
+            return fail(R->err, R->errlen, "bp_dde: output callback failed", to);
+        R->steps_since_out = 0;
+    }
+    return 0;
+}
+
+/* Re-init the solver at (t, y); 0 or -1. */
+static int reinit_at(dde_run *R, double t)
+{
+    if (bp_solver_reinit(R->s, t, R->y))
+        return fail(R->err, R->errlen, "bp_dde: CVodeReInit failed", t);
+    R->stats.reinits++;
+    return 0;
+}
+
+/* Push the right limit at t, its slope from the RHS; 0 or -1 (message `what`). */
+static int push_right_limit(dde_run *R, double t, const char *what)
+{
+    R->stats.slope_rhs_evals++;
+    if (R->ode->rhs(t, R->y, R->ydot, R->ode->user) ||
+        push_state(R->d, t, R->y, R->ydot, R->z, R->zd))
+        return fail(R->err, R->errlen, what, t);
+    return 0;
+}
+
+/* On a breaking point at t: mark it in the history; at a source, the model's at_source,
+ * a re-init and the right limit (z may jump too if at_source changed y); at a propagated
+ * break, a re-init unless disabled; 0 or -1. */
+static int at_breakpoint(dde_run *R, double t, int src)
+{
+    const bp_dde *d = R->d;
+    R->stats.breaks_hit++;
+    bp_history_mark_break(d->hist);
+    if (src >= 0) {
+        if (d->at_source && d->at_source(src, t, R->y, d->source_user))
+            return fail(R->err, R->errlen, "bp_dde: at_source failed", t);
+        if (reinit_at(R, t))
+            return -1;
+        return push_right_limit(R, t, "bp_dde: RHS or push failed after the re-init");
+    }
+    if (d->no_reinit_at_breaks)
+        return 0;
+    if (reinit_at(R, t))
+        return -1;
+    /* ERK: the slope pushed at the break was the left limit (its stages read the left side
+     * of a jump of z there); push the right one too, as at a source, so the interval after
+     * the break has its own slope */
+    if (!R->land_out)
+        return 0;
+    bp_history_set_left_after(d->hist, INFINITY);
+    return push_right_limit(R, t, "bp_dde: RHS or push failed at a break");
+}
+
+/* One accepted solver step from *t towards the current stop: the step limit per output
+ * interval, the push and history check, the outputs, the breaking point landed on, the
+ * next stop; 0 or an error code (message in err). */
+static int advance_one(dde_run *R, double *t)
+{
+    double tn, stop = next_stop(R->nb, R->bt, R->ib, R->t_end, R->land_out, R->n_out,
+                                R->t_out, R->io);
+    int rc;
+    /* tout = stop: after a (re-)init CVODE's first-step estimate probes at most a
+     * tenth of the way there, i.e. inside the delay */
+    /* ERK's stages land on the stop itself (CVODE's outputs are unchanged: +inf) */
+    if (R->land_out)
+        bp_history_set_left_after(R->d->hist, isfinite(R->dmin) ? *t - R->dmin : INFINITY);
+    if ((rc = bp_solver_advance(R->s, stop, 1, &tn, R->y, R->err, R->errlen)))
+        return rc;
+    if (!(tn > *t))
+        return fail(R->err, R->errlen, "bp_dde: CVODE made no progress", *t);
+    R->stats.steps++;
+    /* one-step mode never meets CVODE's per-call step limit: apply max_steps here, per
+     * output interval, with the same message as the CV_NORMAL path */
+    if (++R->steps_since_out > R->opts.max_steps) {
+        if (R->err)
+            snprintf(R->err, R->errlen, "CVODE failed with CV_TOO_MUCH_WORK at t = %.9g s "
+                     "(more than solver.max_steps = %ld steps since the last output); "
+                     "hint: raise solver.max_steps, add modal damping "
+                     "(beam.damping_ratio), or use fewer modes", tn, R->opts.max_steps);
+        return -1;
+    }
+    R->stats.max_step_s = fmax(R->stats.max_step_s, tn - *t);
+    int landed = (tn == stop) && R->ib < R->nb && tn == R->bt[R->ib];   /* on a break */
+    int src = landed ? R->bsrc[R->ib] : -1;
+    if (push_step(R, *t, tn, src) || serve_outputs(R, tn))
+        return -1;
+    *t = tn;
+    if (landed) {
+        if (at_breakpoint(R, tn, src))
+            return -1;
+        ++R->ib;
+    }
+    if (*t < R->t_end)      /* SUNDIALS 6.4 forgets the stop after each one */
+        bp_solver_set_stop(R->s, next_stop(R->nb, R->bt, R->ib, R->t_end, R->land_out,
+                                           R->n_out, R->t_out, R->io));
+    return 0;
+}
+
+int bp_dde_integrate(const bp_dde *d, const bp_solver_opts *o, double t0, const double *y0,
+                     double t_end, int n_out, const double *t_out, double *y_out,
+                     bp_dde_stats *st, char *err, size_t errlen)
+{
+    dde_run R = {.d = d, .ode = d->ode, .n = d->ode->n, .t_end = t_end, .n_out = n_out,
+                 .t_out = t_out, .y_out = y_out, .err = err, .errlen = errlen, .opts = *o};
+    if (check_args(d, t0, t_end, n_out, t_out, &R.dmin, err, errlen))
+        return -1;
+    if (!d->no_step_cap && isfinite(R.dmin)) {
+        R.opts.max_step_s = o->max_step_s > 0.0 ? fmin(o->max_step_s, R.dmin) : R.dmin;
+        R.stats.step_cap_s = R.opts.max_step_s;
+    }
+    if (bp_dde_breakpoints(t0, t_end, d->n_delays, d->delays_s,
+                           d->order > 0 ? d->order : BP_DDE_DEFAULT_ORDER, d->n_sources,
+                           d->sources_s, &R.bt, &R.bsrc, &R.nb))
+        return fail(err, errlen, "bp_dde: cannot build the breaking points", t0);
+    R.m = d->hist->m;
+    int rc = alloc_work(&R) ? fail(err, errlen, "bp_dde: no memory", t0) : start(&R, t0, y0);
+    for (double t = t0; !rc && t < t_end;)
+        rc = advance_one(&R, &t);
+    if (R.s) {
+        bp_solver_get_stats(R.s, &R.stats.solver);
+        bp_solver_free(R.s);
     }
     if (st)
-        *st = stats;
-    free(bt);
-    free(bsrc);
-    free(y);
-    free(ydot);
-    free(scratch);
+        *st = R.stats;
+    free(R.bt);
+    free(R.bsrc);
+    free(R.y);
+    free(R.ydot);
+    free(R.scratch);
     return rc;
 }
