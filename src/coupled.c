@@ -620,11 +620,9 @@ static void cpl_destroy(bp_model *m)
     m->impl = NULL;
 }
 
-/* Declare the Jacobian pattern (docs (15)). */
-static int build_pattern(bp_model *m, cpl_impl *C)
+/* The sizes of the dense coupled block and the Jacobian bookkeeping arrays; 0 or -1. */
+static int pattern_alloc(cpl_impl *C)
 {
-    const bp_layout *L = &m->layout;
-    int mo = L->off[BP_BLK_MASS];
     int rigid = C->cable == BP_CABLE_RIGID;
     C->nloc_rows = rigid ? 1 : 2;
     C->nr = C->n + C->na + C->nloc_rows;
@@ -644,7 +642,15 @@ static int build_pattern(bp_model *m, cpl_impl *C)
     if (!C->row_state || !C->col_state || !C->dslot || !C->cA || !C->cAz || !C->cwL ||
         !C->czt || !C->cloc || !C->ident_slot || !C->links)
         return -1;
-    /* rows */
+    return 0;
+}
+
+/* The dense block's rows (modal velocities, first cable node's accelerations) and columns
+ * (modal states, first cable node) with each column's interface coefficients. */
+static void dense_rows_cols(const bp_layout *L, cpl_impl *C)
+{
+    int mo = L->off[BP_BLK_MASS];
+    int rigid = C->cable == BP_CABLE_RIGID;
     int r = 0;
     for (int j = 0; j < C->n; ++j)
         C->row_state[r++] = bp_v(L, BP_BLK_FLEX, j);
@@ -656,7 +662,6 @@ static int build_pattern(bp_model *m, cpl_impl *C)
         C->row_state[r++] = C->noff[0] + 2;
         C->row_state[r++] = C->noff[0] + 3;
     }
-    /* columns and their interface coefficients */
     int k = 0;
     const bp_flexmodes *fm = C->modes;
     for (int j = 0; j < C->n; ++j) {
@@ -684,28 +689,24 @@ static int build_pattern(bp_model *m, cpl_impl *C)
     C->cloc[k++] = 0;
     C->col_state[k] = first + 1;      /* theta', or z of node 1 */
     C->cloc[k++] = 1;
-    if (bp_jacpattern_init(&m->pattern, L->n) || bp_modalblock_pattern(&C->fb, &m->pattern))
-        return -1;
-    if (C->na && bp_modalblock_pattern(&C->ab, &m->pattern))
-        return -1;
-    for (r = 0; r < C->nr; ++r)
-        for (k = 0; k < C->nc; ++k)
-            if ((C->dslot[r * C->nc + k] =
-                     bp_jacpattern_add(&m->pattern, C->row_state[r], C->col_state[k])) < 0)
-                return -1;
-    /* identity rows: position' = velocity */
+}
+
+/* The identity rows (position' = velocity) and the chain's links, 2x2 blocks (accel rows
+ * of node i) x (positions of node j); 0 or -1. */
+static int chain_slots(bp_jacpattern *P, cpl_impl *C, int mo)
+{
+    int rigid = C->cable == BP_CABLE_RIGID;
     C->n_ident = 0;
     if (rigid) {
-        if ((C->ident_slot[C->n_ident++] = bp_jacpattern_add(&m->pattern, mo, mo + 1)) < 0)
+        if ((C->ident_slot[C->n_ident++] = bp_jacpattern_add(P, mo, mo + 1)) < 0)
             return -1;
     } else {
         for (int i = 0; i < C->N; ++i)
             for (int d = 0; d < 2; ++d)
-                if ((C->ident_slot[C->n_ident++] = bp_jacpattern_add(
-                         &m->pattern, C->noff[i] + d, C->noff[i] + 2 + d)) < 0)
+                if ((C->ident_slot[C->n_ident++] =
+                         bp_jacpattern_add(P, C->noff[i] + d, C->noff[i] + 2 + d)) < 0)
                     return -1;
     }
-    /* chain links: 2x2 blocks, (accel rows of node i) x (positions of node j) */
     C->n_links = 0;
     for (int i = 0; !rigid && i < C->N; ++i)
         for (int j = i - 1; j <= i + 1; ++j) {
@@ -717,13 +718,35 @@ static int build_pattern(bp_model *m, cpl_impl *C)
             lk->slot = -1;
             for (int a = 0; a < 2; ++a)
                 for (int b = 0; b < 2; ++b) {
-                    int s = bp_jacpattern_add(&m->pattern, C->noff[i] + 2 + a, C->noff[j] + b);
+                    int s = bp_jacpattern_add(P, C->noff[i] + 2 + a, C->noff[j] + b);
                     if (s < 0)
                         return -1;
                     if (lk->slot < 0)
                         lk->slot = s;
                 }
         }
+    return 0;
+}
+
+/* Declare the Jacobian pattern (docs (15)): the modal blocks, the dense coupled block, the
+ * identity rows and the chain links; 0 or -1. */
+static int build_pattern(bp_model *m, cpl_impl *C)
+{
+    const bp_layout *L = &m->layout;
+    if (pattern_alloc(C))
+        return -1;
+    dense_rows_cols(L, C);
+    if (bp_jacpattern_init(&m->pattern, L->n) || bp_modalblock_pattern(&C->fb, &m->pattern))
+        return -1;
+    if (C->na && bp_modalblock_pattern(&C->ab, &m->pattern))
+        return -1;
+    for (int r = 0; r < C->nr; ++r)
+        for (int k = 0; k < C->nc; ++k)
+            if ((C->dslot[r * C->nc + k] =
+                     bp_jacpattern_add(&m->pattern, C->row_state[r], C->col_state[k])) < 0)
+                return -1;
+    if (chain_slots(&m->pattern, C, L->off[BP_BLK_MASS]))
+        return -1;
     return bp_jacpattern_finalize(&m->pattern);
 }
 
