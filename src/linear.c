@@ -243,29 +243,16 @@ static void linear_destroy(bp_model *m)
     free(L);
 }
 
-static int linear_create(const bp_model_ctx *ctx, bp_model **out)
+/* The beam-pendulum modes, the layout, the case's scalars and the base; 0, or 2 / the
+ * base's code with the message in err. */
+static int linear_modes(bp_model *m, linear_impl *L, const bp_case *c, bp_modecache *mc,
+                        char *err, size_t errlen)
 {
-    const bp_case *c = ctx->c;
-    bp_modecache *mc = ctx->cache;
-    char *err = ctx->err;
-    size_t errlen = ctx->errlen;
-    *out = NULL;
-    bp_model *m = calloc(1, sizeof *m);
-    linear_impl *L = calloc(1, sizeof *L);
-    if (!m || !L) {
-        free(m);
-        free(L);
-        return -1;
-    }
-    m->impl = L;
-    m->name = "linear";
-    m->destroy = linear_destroy;
     bp_flex_params fp;
     bp_case_flex_params(c, 1, 0, &fp);
     int n = c->flex_modes;
     if (bp_modecache_flex(mc, &fp, n, &L->modes)) {
         snprintf(err, errlen, "could not compute %d beam-pendulum modes for this case", n);
-        bp_model_free(m);
         return 2;
     }
     m->flex = L->modes;
@@ -276,32 +263,30 @@ static int linear_create(const bp_model_ctx *ctx, bp_model **out)
     L->lc_m = c->cable_length_m;
     L->omega_o = L->modes->omega_o_rad_s;
     L->zeta = c->damping_ratio;
-    int rc = bp_base_from_case(c, &L->base, &m->motion, err, errlen);
-    if (rc) {
-        bp_model_free(m);
-        return rc;
-    }
+    return bp_base_from_case(c, &L->base, &m->motion, err, errlen);
+}
+
+/* y0 (comoving / rest, plus an initial swing) and the closed forms of the modal
+ * responses: under base motion (linear_motion_exact), else per mode (bp_exact_init;
+ * L->exact = NULL when one mode has none); 0 or -1. */
+static int linear_exact_forms(bp_model *m, linear_impl *L, const bp_case *c)
+{
+    int n = c->flex_modes;
     L->nb_over_njj = calloc((size_t)n, sizeof(double));
     m->y0 = calloc((size_t)2 * n, sizeof(double));
     L->exact = calloc((size_t)n, sizeof(bp_exact_osc));
     L->cur = calloc((size_t)n, sizeof(bp_exact_cursor));
     L->cur_t_prev = NAN;
-    if (!L->nb_over_njj || !m->y0 || !L->exact || !L->cur) {
-        bp_model_free(m);
+    if (!L->nb_over_njj || !m->y0 || !L->exact || !L->cur)
         return -1;
-    }
     double fd0;
     bp_base_eval(&L->base, 0.0, NULL, &fd0, NULL);
     bp_base true_base = L->base;
     true_base.duration_s = c->duration_s;
-    if (bp_linear_initial_state(c, L->modes, L->nb_over_njj, fd0, &m->layout, m->y0)) {
-        bp_model_free(m);
+    if (bp_linear_initial_state(c, L->modes, L->nb_over_njj, fd0, &m->layout, m->y0))
         return -1;
-    }
-    if (m->motion && linear_motion_exact(L, m)) {
-        bp_model_free(m);
+    if (m->motion && linear_motion_exact(L, m))
         return -1;
-    }
     for (int j = 0; j < n && !m->motion; ++j) {
         double w = L->modes->omega_rad_s[j];
         if (!L->exact ||
@@ -313,17 +298,18 @@ static int linear_create(const bp_model_ctx *ctx, bp_model **out)
             L->exact = NULL;
         }
     }
+    return 0;
+}
+
+/* The modal block, the Jacobian pattern, the ODE, the output columns, the callbacks and
+ * the base's breaking points; 0 or -1. */
+static int linear_finish(bp_model *m, linear_impl *L, const bp_case *c)
+{
     bp_modalblock_init(&L->flex, &m->layout, BP_BLK_FLEX, L->modes->omega_rad_s,
                        L->nb_over_njj, L->zeta);
     if (bp_jacpattern_init(&m->pattern, m->layout.n) ||
-        bp_modalblock_pattern(&L->flex, &m->pattern)) {
-        bp_model_free(m);
+        bp_modalblock_pattern(&L->flex, &m->pattern) || bp_jacpattern_finalize(&m->pattern))
         return -1;
-    }
-    if (bp_jacpattern_finalize(&m->pattern)) {
-        bp_model_free(m);
-        return -1;
-    }
     m->ode = (bp_ode){.n = m->layout.n, .rhs = linear_rhs, .jac = linear_jac,
                       .pattern = &m->pattern, .user = m};
     m->ncols = (int)(sizeof linear_cols / sizeof linear_cols[0]);
@@ -332,9 +318,28 @@ static int linear_create(const bp_model_ctx *ctx, bp_model **out)
     m->shape = linear_shape;
     m->at_break = linear_at_break;
     m->exact_state = linear_exact;
-    if (bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks)) {
-        bp_model_free(m);
+    return bp_base_breaks(c, m->motion, &m->breaks_s, &m->n_breaks) ? -1 : 0;
+}
+
+static int linear_create(const bp_model_ctx *ctx, bp_model **out)
+{
+    const bp_case *c = ctx->c;
+    *out = NULL;
+    bp_model *m = calloc(1, sizeof *m);
+    linear_impl *L = calloc(1, sizeof *L);
+    if (!m || !L) {
+        free(m);
+        free(L);
         return -1;
+    }
+    m->impl = L;
+    m->name = "linear";
+    m->destroy = linear_destroy;
+    int rc;
+    if ((rc = linear_modes(m, L, c, ctx->cache, ctx->err, ctx->errlen)) ||
+        (rc = linear_exact_forms(m, L, c)) || (rc = linear_finish(m, L, c))) {
+        bp_model_free(m);
+        return rc;
     }
     *out = m;
     return 0;
