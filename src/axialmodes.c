@@ -326,6 +326,110 @@ bp_axialmodes *bp_axialmodes_ref(bp_axialmodes *m)
     return m;
 }
 
+/* The per-mode arrays of m (n entries each); 0 or -3. */
+static int alloc_arrays(bp_axialmodes *m, int n)
+{
+    double **arr[] = { &m->omega_rad_s, &m->kb_rad_m, &m->kc_rad_m, &m->kb_lb, &m->kc_lc,
+                       &m->C1, &m->C3, &m->C4, &m->sin_kb_lb, &m->cos_kb_lb, &m->sin_kc_lc,
+                       &m->cos_kc_lc, &m->psi_junction, &m->psi_tip, &m->dpsi_tip_1_m,
+                       &m->bar_mass_fraction, &m->Njj_kg, &m->Nbj_corrected_s2,
+                       &m->Nbj_paper_s2, &m->Nbj_s2, &m->Nbj_over_Njj_m_N };
+    int rc = 0;
+    for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
+        *arr[i] = malloc((size_t)n * sizeof(double));
+        if (!*arr[i]) rc = -3;
+    }
+    return rc;
+}
+
+/* Brackets [lo_j, hi_j] of the first n roots: an upper bound W with J(W) >= n, then every
+ * root below it isolated; 0, or -2 / isolate's code. */
+static int bracket_roots(const axctx *c, int n, double *lo, double *hi)
+{
+    double W = c->cc / c->lc;
+    int JW = ww_count(c, W);
+    while (JW < n) {
+        W *= 2.0;
+        if (!isfinite(W)) return -2;
+        JW = ww_count(c, W);
+    }
+    return isolate(c, 0.0, 0, W, JW, n, lo, hi);
+}
+
+/* Mode j's shape from its root w and phases: wave numbers, coefficients scaled to
+ * max |psi| = 1 on bar and cable, psi and psi' at the tip. */
+static void mode_shape(bp_axialmodes *m, const axctx *c, int j, double w, const phase *ph)
+{
+    double kb = w / c->cb, kc = w / c->cc, thb = ph->thb, thc = ph->thc;
+    /* unscaled coefficients, C1 = 1 */
+    double C3 = c->beta * ph->cosb, C4 = ph->sinb;
+    /* max |psi|: bar sin(kb x) on [0, lb]; cable A sin(kc r + phi) on [0, lc] */
+    double maxb = (thb >= PI_2) ? 1.0 : fabs(ph->sinb);
+    double A = hypot(C3, C4), phi = atan2(C4, C3), maxc;
+    double mm = ceil((phi - PI_2) / M_PI);
+    double utip0 = C3 * ph->sinc + C4 * ph->cosc;
+    if (thc >= M_PI || PI_2 + mm * M_PI <= phi + thc) maxc = A;
+    else maxc = fmax(fabs(C4), fabs(utip0));
+    double s = 1.0 / fmax(maxb, maxc);
+    double C1s = s, C3s = s * C3, C4s = s * C4;
+    double ptip = C3s * ph->sinc + C4s * ph->cosc;
+    double dptip = kc * (C3s * ph->cosc - C4s * ph->sinc);
+
+    m->omega_rad_s[j] = w;
+    m->kb_rad_m[j] = kb;  m->kc_rad_m[j] = kc;
+    m->kb_lb[j] = thb;    m->kc_lc[j] = thc;
+    m->C1[j] = C1s; m->C3[j] = C3s; m->C4[j] = C4s;
+    m->sin_kb_lb[j] = ph->sinb; m->cos_kb_lb[j] = ph->cosb;
+    m->sin_kc_lc[j] = ph->sinc; m->cos_kc_lc[j] = ph->cosc;
+    m->psi_junction[j] = C4s;
+    m->psi_tip[j] = ptip;
+    m->dpsi_tip_1_m[j] = dptip;
+}
+
+/* Mode j's projections from its stored shape: N_jj, the bar's mass fraction and N_bj
+ * printed and corrected (docs/models.md §5), the one used (paper: printed). */
+static void mode_projections(bp_axialmodes *m, const axctx *c, int j, const phase *ph,
+                             int paper)
+{
+    const double u_tip = c->lb / c->EbAb + c->lc / c->EcAc;     /* u_cs(lc), Eq. (36) */
+    double w = m->omega_rad_s[j], w2 = w * w, thb = m->kb_lb[j], thc = m->kc_lc[j];
+    double C1s = m->C1[j], C3s = m->C3[j], C4s = m->C4[j];
+    double ptip = m->psi_tip[j], dptip = m->dpsi_tip_1_m[j];
+    /* N_ejj (Eq. 37 with the mass term at r = lc, docs/models.md §5), closed-form integrals:
+     * int sin^2 = (l/2)(1 - sin 2th/(2th)), int cos^2 = (l/2)(1 + sin 2th/(2th)),
+     * int 2 sin cos = l sin^2 th / th. */
+    double omsb = bp_one_minus_sinc(2.0 * thb, 2.0 * ph->sinb * ph->cosb);
+    double omsc = bp_one_minus_sinc(2.0 * thc, 2.0 * ph->sinc * ph->cosc);
+    double Nb = c->rhoAb * C1s * C1s * 0.5 * c->lb * omsb;
+    double Nc = c->rhoAc * (C3s * C3s * 0.5 * c->lc * omsc + C4s * C4s * 0.5 * c->lc * (2.0 - omsc)
+                           + C3s * C4s * c->lc * ph->sinc * ph->sinc / thc);
+    m->Njj_kg[j] = Nb + Nc + c->mp * ptip * ptip;
+    m->bar_mass_fraction[j] = Nb / m->Njj_kg[j];
+
+    /* Printed N_ebj (Eq. 37): rho_b Ab int (x/EbAb) psi_eb + rho_c Ac int u_cs psi_ec, with
+     * int_0^l r sin(kr) = l^2 bp_sin_minus_xcos_over_x2, int_0^l r cos(kr) =
+     * l^2 bp_xsin_minus_omc_over_x2 (series.h), int_0^l sin(kr) = l (1 - cos th)/th,
+     * int_0^l cos(kr) = l sin th / th. */
+    double omcc = one_minus_cos(ph->nc, ph->tc);
+    double Ib = C1s * c->lb * c->lb * bp_sin_minus_xcos_over_x2(thb, ph->sinb, ph->cosb);
+    double Ic0 = C3s * c->lc * omcc / thc + C4s * c->lc * ph->sinc / thc;
+    double Ic1 = C3s * c->lc * c->lc * bp_sin_minus_xcos_over_x2(thc, ph->sinc, ph->cosc)
+               + C4s * c->lc * c->lc * bp_xsin_minus_omc_over_x2(thc, ph->sinc, omcc);
+    m->Nbj_paper_s2[j] = c->rhoAb / c->EbAb * Ib
+                       + c->rhoAc * (c->lb / c->EbAb * Ic0 + Ic1 / c->EcAc);
+    /* Corrected N_ebj (docs/models.md §5): + mp u_cs(lc) psi_ec(lc).  Integrating by parts
+     * over bar and cable (the shape satisfies both ODEs and both junction conditions
+     * exactly by construction) the whole sum equals
+     *     w^2 N_ebj = psi_ec(lc) - u_cs(lc) R,   R = EcAc psi_ec'(lc) - mp w^2 psi_ec(lc),
+     * R the residual of the tip condition (0 at an exact root).  Evaluated this way
+     * because the printed part and the mass term cancel to a small remainder for the
+     * higher modes. */
+    double R = c->EcAc * dptip - c->mp * w2 * ptip;
+    m->Nbj_corrected_s2[j] = (ptip - u_tip * R) / w2;
+    m->Nbj_s2[j] = paper ? m->Nbj_paper_s2[j] : m->Nbj_corrected_s2[j];
+    m->Nbj_over_Njj_m_N[j] = m->Nbj_s2[j] / m->Njj_kg[j];
+}
+
 int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
 {
     axctx c;
@@ -337,96 +441,20 @@ int bp_axialmodes_create(const bp_axial_params *p, int n, bp_axialmodes **out)
     if (!m || !lo || !hi) { free(m); free(lo); free(hi); return -3; }
     m->n = n;
     m->p = *p;
-    double **arr[] = { &m->omega_rad_s, &m->kb_rad_m, &m->kc_rad_m, &m->kb_lb, &m->kc_lc,
-                       &m->C1, &m->C3, &m->C4, &m->sin_kb_lb, &m->cos_kb_lb, &m->sin_kc_lc,
-                       &m->cos_kc_lc, &m->psi_junction, &m->psi_tip, &m->dpsi_tip_1_m,
-                       &m->bar_mass_fraction, &m->Njj_kg, &m->Nbj_corrected_s2,
-                       &m->Nbj_paper_s2, &m->Nbj_s2, &m->Nbj_over_Njj_m_N };
-    int rc = 0;
-    for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
-        *arr[i] = malloc((size_t)n * sizeof(double));
-        if (!*arr[i]) rc = -3;
-    }
+    int rc = alloc_arrays(m, n);
     if (rc) goto fail;
     m->bar_area_m2 = p->bar_mass_per_length_kg_m / p->bar_density_kg_m3;
     m->bar_EA_N = c.EbAb;
     m->bar_wave_speed_m_s = c.cb;
     m->cable_wave_speed_m_s = c.cc;
     m->beta_e = c.beta;
-
-    /* An upper bound W with J(W) >= n, then isolate every root below it. */
-    double W = c.cc / c.lc;
-    int JW = ww_count(&c, W);
-    while (JW < n) {
-        W *= 2.0;
-        if (!isfinite(W)) { rc = -2; goto fail; }
-        JW = ww_count(&c, W);
-    }
-    rc = isolate(&c, 0.0, 0, W, JW, n, lo, hi);
+    rc = bracket_roots(&c, n, lo, hi);
     if (rc) goto fail;
-
-    const double u_tip = c.lb / c.EbAb + c.lc / c.EcAc;         /* u_cs(lc), Eq. (36) */
     for (int j = 0; j < n; j++) {
         phase ph;
-        double w = polish(&c, refine(&c, j, lo[j], hi[j]), lo[j], hi[j], &ph), w2 = w * w;
-        double kb = w / c.cb, kc = w / c.cc, thb = ph.thb, thc = ph.thc;
-        /* unscaled coefficients, C1 = 1 */
-        double C3 = c.beta * ph.cosb, C4 = ph.sinb;
-        /* max |psi|: bar sin(kb x) on [0, lb]; cable A sin(kc r + phi) on [0, lc] */
-        double maxb = (thb >= PI_2) ? 1.0 : fabs(ph.sinb);
-        double A = hypot(C3, C4), phi = atan2(C4, C3), maxc;
-        double mm = ceil((phi - PI_2) / M_PI);
-        double utip0 = C3 * ph.sinc + C4 * ph.cosc;
-        if (thc >= M_PI || PI_2 + mm * M_PI <= phi + thc) maxc = A;
-        else maxc = fmax(fabs(C4), fabs(utip0));
-        double s = 1.0 / fmax(maxb, maxc);
-        double C1s = s, C3s = s * C3, C4s = s * C4;
-        double ptip = C3s * ph.sinc + C4s * ph.cosc;
-        double dptip = kc * (C3s * ph.cosc - C4s * ph.sinc);
-
-        m->omega_rad_s[j] = w;
-        m->kb_rad_m[j] = kb;  m->kc_rad_m[j] = kc;
-        m->kb_lb[j] = thb;    m->kc_lc[j] = thc;
-        m->C1[j] = C1s; m->C3[j] = C3s; m->C4[j] = C4s;
-        m->sin_kb_lb[j] = ph.sinb; m->cos_kb_lb[j] = ph.cosb;
-        m->sin_kc_lc[j] = ph.sinc; m->cos_kc_lc[j] = ph.cosc;
-        m->psi_junction[j] = C4s;
-        m->psi_tip[j] = ptip;
-        m->dpsi_tip_1_m[j] = dptip;
-
-        /* N_ejj (Eq. 37 with the mass term at r = lc, docs/models.md §5), closed-form integrals:
-         * int sin^2 = (l/2)(1 - sin 2th/(2th)), int cos^2 = (l/2)(1 + sin 2th/(2th)),
-         * int 2 sin cos = l sin^2 th / th. */
-        double omsb = bp_one_minus_sinc(2.0 * thb, 2.0 * ph.sinb * ph.cosb);
-        double omsc = bp_one_minus_sinc(2.0 * thc, 2.0 * ph.sinc * ph.cosc);
-        double Nb = c.rhoAb * C1s * C1s * 0.5 * c.lb * omsb;
-        double Nc = c.rhoAc * (C3s * C3s * 0.5 * c.lc * omsc + C4s * C4s * 0.5 * c.lc * (2.0 - omsc)
-                               + C3s * C4s * c.lc * ph.sinc * ph.sinc / thc);
-        m->Njj_kg[j] = Nb + Nc + c.mp * ptip * ptip;
-        m->bar_mass_fraction[j] = Nb / m->Njj_kg[j];
-
-        /* Printed N_ebj (Eq. 37): rho_b Ab int (x/EbAb) psi_eb + rho_c Ac int u_cs psi_ec, with
-         * int_0^l r sin(kr) = l^2 bp_sin_minus_xcos_over_x2, int_0^l r cos(kr) =
-         * l^2 bp_xsin_minus_omc_over_x2 (series.h), int_0^l sin(kr) = l (1 - cos th)/th,
-         * int_0^l cos(kr) = l sin th / th. */
-        double omcc = one_minus_cos(ph.nc, ph.tc);
-        double Ib = C1s * c.lb * c.lb * bp_sin_minus_xcos_over_x2(thb, ph.sinb, ph.cosb);
-        double Ic0 = C3s * c.lc * omcc / thc + C4s * c.lc * ph.sinc / thc;
-        double Ic1 = C3s * c.lc * c.lc * bp_sin_minus_xcos_over_x2(thc, ph.sinc, ph.cosc)
-                   + C4s * c.lc * c.lc * bp_xsin_minus_omc_over_x2(thc, ph.sinc, omcc);
-        m->Nbj_paper_s2[j] = c.rhoAb / c.EbAb * Ib
-                           + c.rhoAc * (c.lb / c.EbAb * Ic0 + Ic1 / c.EcAc);
-        /* Corrected N_ebj (docs/models.md §5): + mp u_cs(lc) psi_ec(lc).  Integrating by parts
-         * over bar and cable (the shape satisfies both ODEs and both junction conditions
-         * exactly by construction) the whole sum equals
-         *     w^2 N_ebj = psi_ec(lc) - u_cs(lc) R,   R = EcAc psi_ec'(lc) - mp w^2 psi_ec(lc),
-         * R the residual of the tip condition (0 at an exact root).  Evaluated this way
-         * because the printed part and the mass term cancel to a small remainder for the
-         * higher modes. */
-        double R = c.EcAc * dptip - c.mp * w2 * ptip;
-        m->Nbj_corrected_s2[j] = (ptip - u_tip * R) / w2;
-        m->Nbj_s2[j] = p->paper_projection ? m->Nbj_paper_s2[j] : m->Nbj_corrected_s2[j];
-        m->Nbj_over_Njj_m_N[j] = m->Nbj_s2[j] / m->Njj_kg[j];
+        double w = polish(&c, refine(&c, j, lo[j], hi[j]), lo[j], hi[j], &ph);
+        mode_shape(m, &c, j, w, &ph);
+        mode_projections(m, &c, j, &ph, p->paper_projection);
     }
     free(lo); free(hi);
     m->refs = 1;
