@@ -11,6 +11,7 @@
 #include "bpsim/methodpick.h"
 
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -633,34 +634,37 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
     return root;
 }
 
-int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
-                 const char *dir, char *err, size_t errlen)
+int bp_run_write_in(const bp_case *c, const bp_model *m, const bp_run_result *r,
+                    const char *dir, const char *sub, char *err, size_t errlen)
 {
-    if (bp_mkdir_p(dir, err, errlen))
-        return -1;
-    bp_outset o = {0};
-    const char *p = bp_outset_add(&o, dir, "history.csv");
-    if (bp_table_write_csv(&r->history, p, err, errlen))
+    bp_outset o;
+    if (bp_outset_open(&o, dir, sub, err, errlen) ||
+        bp_outset_table(&o, "history.csv", &r->history, err, errlen) ||
+        (r->snapshots.ncols &&
+         bp_outset_table(&o, "snapshots.csv", &r->snapshots, err, errlen)))
         goto fail;
-    if (r->snapshots.ncols) {
-        p = bp_outset_add(&o, dir, "snapshots.csv");
-        if (bp_table_write_csv(&r->snapshots, p, err, errlen))
-            goto fail;
-    }
-    p = bp_outset_add(&o, dir, "summary.json");
     cJSON *root = summary_json(c, m, r);
     char *text = root ? cJSON_Print(root) : NULL;
     cJSON_Delete(root);
-    FILE *fp = text ? fopen(p, "w") : NULL;
-    int bad = !fp || fputs(text, fp) == EOF || fputc('\n', fp) == EOF;
-    if (fp && fclose(fp)) bad = 1;
-    free(text);
-    if (bad) {
-        snprintf(err, errlen, "cannot write %s", p);
+    if (!text) {
+        snprintf(err, errlen, "out of memory writing %s/summary.json", dir);
         goto fail;
     }
+    FILE *fp = bp_outset_file(&o, "summary.json", err, errlen);
+    int bad = !fp || fputs(text, fp) == EOF || fputc('\n', fp) == EOF;
+    free(text);
+    if (bad && fp)
+        snprintf(err, errlen, "error writing %s/summary.json: %s", dir, strerror(errno));
+    if (bad)
+        goto fail;
     return bp_outset_commit(&o, err, errlen);
 fail:
     bp_outset_abort(&o);
     return -1;
+}
+
+int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
+                 const char *dir, char *err, size_t errlen)
+{
+    return bp_run_write_in(c, m, r, dir, NULL, err, errlen);
 }

@@ -76,14 +76,12 @@ static int compute_rank(const bp_sweep_plan *p, const bp_sweep_opts *o)
     bp_blas_single_thread();            /* small dense LAPACK calls: no BLAS threads */
     bp_sweep_cache *k = bp_sweep_cache_new();
     char *msg = malloc(BP_SWEEP_LINE_MAX + 4);
-    char hist[1200];
-    snprintf(hist, sizeof hist, "%s/histories", o->dir);
     if (!k || !msg) MPI_Abort(MPI_COMM_WORLD, 70);
     for (;;) {
         long i;
         MPI_Recv(&i, 1, MPI_LONG, 0, TAG_TASK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (i < 0) break;
-        int ok = bp_sweep_run_point(p, i, k, o->keep_histories ? hist : NULL, msg + 2,
+        int ok = bp_sweep_run_point(p, i, k, o->keep_histories ? o->dir : NULL, msg + 2,
                                     BP_SWEEP_LINE_MAX);
         if (ok < 0) {
             ok = 0;

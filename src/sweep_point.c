@@ -344,9 +344,9 @@ int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
     } else {
         ok = 1;
         if (hist_dir) {
-            char dir[1200];
-            snprintf(dir, sizeof dir, "%s/p%08ld", hist_dir, i);
-            if (bp_run_write(&c, m, &r, dir, err, sizeof err)) {
+            char sub[64];
+            snprintf(sub, sizeof sub, "histories/p%08ld", i);
+            if (bp_run_write_in(&c, m, &r, hist_dir, sub, err, sizeof err)) {
                 snprintf(status, sizeof status, "output: history not written: %s", err);
                 ok = 0;
             }

@@ -46,13 +46,23 @@ long *bp_sweep_todo(const bp_sweep_plan *p, const bp_sweep_opts *o, long *n,
     long *todo = malloc((size_t)(p->n_points > 0 ? p->n_points : 1) * sizeof(long));
     *n = 0;
     if (!todo) return NULL;
-    char *line = malloc(BP_SWEEP_LINE_MAX);
-    if (!line) { free(todo); return NULL; }
+    char *line = malloc(BP_SWEEP_LINE_MAX), *prow = malloc(BP_SWEEP_LINE_MAX);
+    if (!line || !prow) { free(todo); free(line); free(prow); return NULL; }
+    int pfd = bp_sweep_store_points(o->dir), ncols = bp_sweep_ncols(p);
+    long n_bad = 0;
     for (long i = 0; i < p->n_points; ++i) {
         if (!bp_sweep_selected(p, o, i)) continue;
         st->selected++;
         int ok = 0;
-        int g = bp_sweep_store_get(o->dir, p->fingerprint, i, &ok, line, BP_SWEEP_LINE_MAX);
+        char why[300];
+        int g = bp_sweep_store_get_at(pfd, p->fingerprint, i, &ok, line, BP_SWEEP_LINE_MAX,
+                                      why, sizeof why);
+        if (g == 1 && (bp_sweep_plan_row(p, i, prow, BP_SWEEP_LINE_MAX) ||
+                       bp_sweep_row_check(line, ncols, prow, ok, why, sizeof why)))
+            g = -1;
+        if (g < 0 && ++n_bad <= 10)
+            fprintf(stderr, "bpsim sweep: point %ld: the stored %s/points/p%08ld.csv %s: "
+                    "computing it again\n", i, o->dir, i, why);
         if (g == 1) {
             st->stored_before++;
             if (o->resume && (ok || !o->retry_failed)) {
@@ -63,7 +73,12 @@ long *bp_sweep_todo(const bp_sweep_plan *p, const bp_sweep_opts *o, long *n,
         }
         todo[(*n)++] = i;
     }
+    if (n_bad > 10)
+        fprintf(stderr, "bpsim sweep: %ld damaged point files in all: computing them again\n",
+                n_bad);
+    if (pfd >= 0) close(pfd);
     free(line);
+    free(prow);
     return todo;
 }
 
@@ -172,15 +187,14 @@ static void worker_main(const bp_sweep_plan *p, const bp_sweep_opts *o, int task
     bp_blas_single_thread();            /* small dense LAPACK calls: no BLAS threads */
     bp_sweep_cache *k = bp_sweep_cache_new();
     char *line = malloc(BP_SWEEP_LINE_MAX);
-    char hist[1200], err[1024];
-    snprintf(hist, sizeof hist, "%s/histories", o->dir);
+    char err[1024];
     if (!k || !line) _exit(70);
     for (;;) {
         long i;
         ssize_t r = read(task_fd, &i, sizeof i);
         if (r < 0 && errno == EINTR) continue;
         if (r != (ssize_t)sizeof i || i < 0) break;
-        int ok = bp_sweep_run_point(p, i, k, o->keep_histories ? hist : NULL, line,
+        int ok = bp_sweep_run_point(p, i, k, o->keep_histories ? o->dir : NULL, line,
                                     BP_SWEEP_LINE_MAX);
         if (ok < 0) {
             ok = 0;

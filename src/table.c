@@ -1,7 +1,9 @@
 /* table.c - named numeric tables and atomic output files (table.h). */
+#define _GNU_SOURCE   /* renameat2 */
 #include "bpsim/table.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -52,53 +54,18 @@ void bp_table_free(bp_table *t)
 
 int bp_mkdir_p(const char *dir, char *err, size_t errlen)
 {
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *p = buf + 1; ; ++p) {
-        if (*p == '/' || *p == 0) {
-            char saved = *p;
-            *p = 0;
-            if (mkdir(buf, 0777) && errno != EEXIST) {
-                snprintf(err, errlen, "cannot create directory %s: %s", buf, strerror(errno));
-                return -1;
-            }
-            *p = saved;
-            if (!saved)
-                break;
-        }
-    }
-    struct stat st;
-    if (stat(dir, &st) || !S_ISDIR(st.st_mode)) {
-        snprintf(err, errlen, "%s is not a directory", dir);
-        return -1;
-    }
-    return 0;
+    return bp_fs_mkdir_p(dir, err, errlen);
 }
 
-int bp_table_write_csv(const bp_table *t, const char *tmp_path, char *err, size_t errlen)
+int bp_table_print_csv(const bp_table *t, FILE *fp)
 {
-    FILE *fp = fopen(tmp_path, "w");
-    if (!fp) {
-        snprintf(err, errlen, "cannot write %s: %s", tmp_path, strerror(errno));
-        return -1;
-    }
-    int bad = 0;
     for (int c = 0; c < t->ncols; ++c)
-        bad |= fprintf(fp, "%s%s", c ? "," : "", t->names[c]) < 0;
-    bad |= fputc('\n', fp) == EOF;
-    for (long r = 0; r < t->nrows && !bad; ++r) {
+        if (fprintf(fp, "%s%s", c ? "," : "", t->names[c]) < 0) return -1;
+    if (fputc('\n', fp) == EOF) return -1;
+    for (long r = 0; r < t->nrows; ++r) {
         for (int c = 0; c < t->ncols; ++c)
-            bad |= fprintf(fp, "%s%.10g", c ? "," : "", bp_table_at(t, r, c)) < 0;
-        bad |= fputc('\n', fp) == EOF;
-    }
-    bad |= fflush(fp) != 0;
-    bad |= ferror(fp) != 0;
-    if (fclose(fp) != 0)
-        bad = 1;
-    if (bad) {
-        snprintf(err, errlen, "error writing %s: %s (disk full?)", tmp_path, strerror(errno));
-        remove(tmp_path);
-        return -1;
+            if (fprintf(fp, "%s%.10g", c ? "," : "", bp_table_at(t, r, c)) < 0) return -1;
+        if (fputc('\n', fp) == EOF) return -1;
     }
     return 0;
 }
@@ -116,14 +83,15 @@ int bp_table_write_csv(const bp_table *t, const char *tmp_path, char *err, size_
  *     the recorded signal and terminates the process itself.
  * The handler reads the registry only after moving reg_state from IDLE to DYING, so it
  * never sees a half-written entry; a section never starts once DYING is set (it waits
- * for the handler's thread to end the process).  Only lock-free atomics, unlink,
+ * for the handler's thread to end the process).  Only lock-free atomics, unlinkat,
  * getpid, sigaction, pthread_sigmask and raise are used in the handler. */
 #define REG_SLOTS 64
 enum { ST_IDLE = 0, ST_BUSY = 1, ST_DYING = 2, ST_MASK = 0xff };
 
 _Static_assert(ATOMIC_INT_LOCK_FREE == 2, "the registry needs a lock-free atomic_int");
 
-static char reg_path[REG_SLOTS][sizeof ((bp_outset *)0)->tmp[0]];
+static char reg_name[REG_SLOTS][BP_FS_NAME_MAX];
+static int reg_dirfd[REG_SLOTS];
 static pid_t reg_pid[REG_SLOTS];
 static int reg_live[REG_SLOTS];
 static atomic_int reg_state = ST_IDLE;     /* ST_* | pending signal << 8 */
@@ -150,7 +118,7 @@ static void terminate(int sig)
     pid_t me = getpid();
     for (int i = 0; i < REG_SLOTS; ++i)
         if (reg_live[i] && reg_pid[i] == me)
-            unlink(reg_path[i]);
+            unlinkat(reg_dirfd[i], reg_name[i], 0);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = SIG_DFL;
@@ -202,12 +170,13 @@ static void reg_leave(const sigset_t *old)
     pthread_sigmask(SIG_SETMASK, old, NULL);   /* a signal pending on this thread: now */
 }
 
-/* In a section: enter `path`; returns its slot + 1, or 0 when the registry is full. */
-static int reg_add(const char *path)
+/* In a section: enter dirfd/name; returns its slot + 1, or 0 when the registry is full. */
+static int reg_add(int dirfd, const char *name)
 {
     for (int i = 0; i < REG_SLOTS; ++i)
         if (!reg_live[i]) {
-            snprintf(reg_path[i], sizeof reg_path[i], "%s", path);
+            snprintf(reg_name[i], sizeof reg_name[i], "%s", name);
+            reg_dirfd[i] = dirfd;
             reg_pid[i] = getpid();
             reg_live[i] = 1;
             return i + 1;
@@ -215,18 +184,48 @@ static int reg_add(const char *path)
     return 0;
 }
 
-/* In a section: remove every temporary of o from index `from` on (file and entry), and
- * drop the entries of the files before it (renamed). */
+/* Close every open temporary of o; returns 0, or -1 with err naming the first that
+ * failed (a full disk shows here: the real errno). */
+static int close_files(bp_outset *o, char *err, size_t errlen)
+{
+    int rc = 0;
+    for (int i = 0; i < o->n; ++i) {
+        if (!o->fp[i])
+            continue;
+        errno = 0;
+        int bad = fflush(o->fp[i]) != 0 || ferror(o->fp[i]);
+        int e = errno;
+        if (fclose(o->fp[i]) && !bad) { bad = 1; e = errno; }
+        o->fp[i] = NULL;
+        if (bad && !rc) {
+            snprintf(err, errlen, "error writing %s/%s: %s", o->label, o->tmp[i],
+                     e ? strerror(e) : "write error");
+            rc = -1;
+        }
+    }
+    return rc;
+}
+
+/* In a section: remove every temporary of o from index `from` on (file and entry), drop
+ * the entries of the files before it (renamed), and end the set. */
 static void outset_release(bp_outset *o, int from)
 {
     for (int i = 0; i < o->n; ++i) {
-        if (i >= from)
-            remove(o->tmp[i]);
+        if (o->fp[i]) fclose(o->fp[i]);
+        o->fp[i] = NULL;
+        if (i >= from && o->open)
+            unlinkat(o->dirfd, o->tmp[i], 0);
         if (o->slot[i] > 0 && o->slot[i] <= REG_SLOTS)
             reg_live[o->slot[i] - 1] = 0;
         o->slot[i] = 0;
     }
     o->n = 0;
+    if (o->open)
+        close(o->dirfd);
+    o->open = 0;
+    o->dirfd = -1;
+    free(o->label);
+    o->label = NULL;
 }
 
 int bp_outset_catch_signals(void)
@@ -257,17 +256,104 @@ void bp_outset_set_commit_hook(void (*hook)(int renamed, void *ctx), void *ctx)
     commit_hook_ctx = ctx;
 }
 
-const char *bp_outset_add(bp_outset *o, const char *dir, const char *name)
+int bp_outset_open(bp_outset *o, const char *dir, const char *sub, char *err, size_t errlen)
 {
-    if (o->n >= 16)
+    memset(o, 0, sizeof *o);
+    o->dirfd = -1;
+    size_t ld = strlen(dir), ls = sub ? strlen(sub) + 1 : 0;
+    o->label = malloc(ld + ls + 1);
+    if (!o->label) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    memcpy(o->label, dir, ld);
+    if (sub) {
+        o->label[ld] = '/';
+        memcpy(o->label + ld + 1, sub, ls - 1);
+    }
+    o->label[ld + ls] = 0;
+    o->dirfd = bp_fs_open_dir(dir, sub, 1, err, errlen);
+    if (o->dirfd < 0)
+        return -1;
+    o->open = 1;
+    return 0;
+}
+
+FILE *bp_outset_file(bp_outset *o, const char *name, char *err, size_t errlen)
+{
+    if (!o->open) {
+        snprintf(err, errlen, "internal: output set not open");
         return NULL;
-    snprintf(o->final[o->n], sizeof o->final[0], "%s/%s", dir, name);
-    snprintf(o->tmp[o->n], sizeof o->tmp[0], "%s/.%s.tmp.%ld", dir, name, (long)getpid());
-    sigset_t old;
-    reg_enter(&old);
-    o->slot[o->n] = reg_add(o->tmp[o->n]);   /* registered before the file exists */
-    reg_leave(&old);
-    return o->tmp[o->n++];
+    }
+    if (o->n >= BP_OUTSET_MAX || strlen(name) + 1 > sizeof o->final[0]) {
+        snprintf(err, errlen, "internal: too many or too long output names (%s)", name);
+        o->failed = 1;
+        return NULL;
+    }
+    int i = o->n, fd = -1, e = EEXIST;
+    snprintf(o->final[i], sizeof o->final[i], "%s", name);
+    /* registered before the file exists, so it is never alive unregistered; a name taken
+     * meanwhile (EEXIST: nothing of ours) is dropped from the registry and redrawn */
+    for (int attempt = 0; attempt < 100 && fd < 0 && e == EEXIST; ++attempt) {
+        if (bp_fs_temp_name(name, o->tmp[i])) {
+            e = ENAMETOOLONG;
+            break;
+        }
+        sigset_t old;
+        reg_enter(&old);
+        o->slot[i] = reg_add(o->dirfd, o->tmp[i]);
+        reg_leave(&old);
+        fd = bp_fs_open_temp(o->dirfd, o->tmp[i]);
+        e = errno;
+        if (fd < 0) {
+            reg_enter(&old);
+            if (o->slot[i] > 0) reg_live[o->slot[i] - 1] = 0;
+            o->slot[i] = 0;
+            reg_leave(&old);
+        }
+    }
+    if (fd < 0) {
+        snprintf(err, errlen, "cannot create %s/%s: %s", o->label, o->tmp[i], strerror(e));
+        o->failed = 1;
+        return NULL;
+    }
+    o->fp[i] = NULL;
+    o->n++;
+    o->fp[i] = fdopen(fd, "w");
+    if (!o->fp[i]) {
+        snprintf(err, errlen, "cannot write %s/%s: %s", o->label, o->tmp[i], strerror(errno));
+        close(fd);
+        o->failed = 1;
+    }
+    return o->fp[i];
+}
+
+int bp_outset_table(bp_outset *o, const char *name, const bp_table *t, char *err,
+                    size_t errlen)
+{
+    FILE *fp = bp_outset_file(o, name, err, errlen);
+    if (!fp)
+        return -1;
+    if (bp_table_print_csv(t, fp)) {
+        o->failed = 1;
+        snprintf(err, errlen, "error writing %s/%s: %s", o->label, name, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int bp_outset_text(bp_outset *o, const char *name, const char *text, char *err,
+                   size_t errlen)
+{
+    FILE *fp = bp_outset_file(o, name, err, errlen);
+    if (!fp)
+        return -1;
+    if (fputs(text, fp) == EOF) {
+        o->failed = 1;
+        snprintf(err, errlen, "error writing %s/%s: %s", o->label, name, strerror(errno));
+        return -1;
+    }
+    return 0;
 }
 
 void bp_outset_abort(bp_outset *o)
@@ -278,24 +364,86 @@ void bp_outset_abort(bp_outset *o)
     reg_leave(&old);
 }
 
+/* Rename temporary i onto its final name.  *swapped: 1 when the final name existed and
+ * was exchanged with the temporary (the old file now has the temporary's name), 0 when
+ * it was a plain rename, -1 when a plain rename replaced an existing file (the file
+ * system cannot exchange: not revertible). */
+static int commit_one(bp_outset *o, int i, int *swapped)
+{
+    struct stat st;
+    int exists = !fstatat(o->dirfd, o->final[i], &st, AT_SYMLINK_NOFOLLOW);
+    *swapped = 0;
+    if (exists && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+        errno = S_ISDIR(st.st_mode) ? EISDIR : EEXIST;   /* appeared since the check */
+        return -1;
+    }
+    if (exists) {
+        if (!renameat2(o->dirfd, o->tmp[i], o->dirfd, o->final[i], RENAME_EXCHANGE)) {
+            *swapped = 1;
+            return 0;
+        }
+        if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+            return -1;
+        *swapped = -1;
+    }
+    return renameat(o->dirfd, o->tmp[i], o->dirfd, o->final[i]);
+}
+
+/* Undo the renames of files 0..k-1 (k - 1 first); returns 0, or -1 if one could not be
+ * undone (its name is written to *stuck). */
+static int roll_back(bp_outset *o, int k, const int *swapped, int *stuck)
+{
+    int rc = 0;
+    for (int j = k - 1; j >= 0; --j) {
+        int bad = swapped[j] == 1
+            ? renameat2(o->dirfd, o->tmp[j], o->dirfd, o->final[j], RENAME_EXCHANGE)
+            : swapped[j] == 0 ? renameat(o->dirfd, o->final[j], o->dirfd, o->tmp[j]) : -1;
+        if (bad && !rc) { rc = -1; *stuck = j; }
+    }
+    return rc;
+}
+
 /* The renames run in one section: a signal that arrives meanwhile takes effect after the
  * last one, so the directory gets all the final files or (signal before the commit) none. */
 int bp_outset_commit(bp_outset *o, char *err, size_t errlen)
 {
-    int rc = 0, i;
+    if (!o->open) {
+        snprintf(err, errlen, "internal: output set not open");
+        return -1;
+    }
+    if (o->failed) {
+        snprintf(err, errlen, "internal: committing an output set after a failed write");
+        bp_outset_abort(o);
+        return -1;
+    }
+    int rc = close_files(o, err, errlen);
+    for (int i = 0; i < o->n && !rc; ++i)
+        rc = bp_fs_check_replaceable(o->dirfd, o->label, o->final[i], err, errlen);
+    if (rc) {
+        bp_outset_abort(o);
+        return -1;
+    }
+    int swapped[BP_OUTSET_MAX], i, stuck = -1;
     sigset_t old;
     reg_enter(&old);
     for (i = 0; i < o->n; ++i) {
-        if (rename(o->tmp[i], o->final[i])) {
-            snprintf(err, errlen, "cannot rename %s to %s: %s", o->tmp[i], o->final[i],
-                     strerror(errno));
+        if (commit_one(o, i, &swapped[i])) {
+            int e = errno;
+            int undone = !roll_back(o, i, swapped, &stuck);
+            snprintf(err, errlen, "cannot rename %s/%s to %s: %s%s%s", o->label, o->tmp[i],
+                     o->final[i], strerror(e), undone ? "" : "; already replaced: ",
+                     undone ? "" : o->final[stuck]);
             rc = -1;
             break;
         }
         if (commit_hook)
             commit_hook(i + 1, commit_hook_ctx);
     }
-    outset_release(o, i);
+    /* renamed ones: the old files (exchanged) keep the temporaries' names: remove them */
+    for (int j = 0; j < i && !rc; ++j)
+        if (swapped[j] == 1)
+            unlinkat(o->dirfd, o->tmp[j], 0);
+    outset_release(o, rc ? 0 : i);
     reg_leave(&old);
     return rc;
 }

@@ -60,7 +60,11 @@ no_outputs() {
   [ -d "$1" ] || return 0
   [ -z "$(ls -A "$1" 2>/dev/null)" ]
 }
-no_temporaries() { ! ls -A "$1" 2>/dev/null | grep -q '\.tmp\.'; }
+no_temporaries() { ! ls -A "$1" 2>/dev/null | grep -q '^\..*\.tmp$'; }
+# the LD_PRELOAD shim that stands in for full disks and slow writes (tests/preload/io_shim.c)
+shim="$tmp/io_shim.so"
+${CC:-cc} -shared -fPIC -o "$shim" "$(dirname "$0")/preload/io_shim.c" -ldl ||
+  { echo "test_failures: cannot build the I/O shim"; exit 1; }
 
 good="$tmp/good.ini"
 cat > "$good" <<'EOF'
@@ -183,17 +187,20 @@ expect 4 "cannot create directory" "output under a regular file" -- \
 [ "$(cat "$tmp/afile")" = x ] && ok "the regular file is untouched" || bad "regular file changed"
 expect 4 "cannot create directory /proc/bpsim" "output under /proc" -- \
   "$BPSIM" run "$good" -o /proc/bpsim-failures-test
-# disk full: /dev/full behind the temporary name of history.csv (the name bpsim writes
-# first, .history.csv.tmp.PID; the shell's PID is bpsim's after exec)
+# disk full: /dev/full behind the temporary of history.csv (the first file written) and
+# of summary.json (the last): the LD_PRELOAD shim tests/preload/io_shim.c swaps the
+# descriptor once bpsim has created the temporary (planting a link at its name no longer
+# works: bpsim creates temporaries with O_EXCL|O_NOFOLLOW under random names)
 d="$tmp/full"; mkdir -p "$d"
-if run_expect 4 "disk full" -- sh -c 'ln -s /dev/full "$1/.history.csv.tmp.$$" && exec "$2" run "$3" -o "$1"' \
-     sh "$d" "$BPSIM" "$good"; then ok "disk full on history.csv: exit 4, 'disk full?'"
+if run_expect 4 "No space left on device" -- env LD_PRELOAD="$shim" BPSIM_SHIM_NAME=history.csv \
+     BPSIM_SHIM_MODE=full "$BPSIM" run "$good" -o "$d"; then
+  ok "disk full on history.csv: exit 4, the real errno ('No space left on device')"
 else bad "disk full: exit $rc: $(head -c 300 "$tmp/err")"; fi
 no_outputs "$d" && ok "disk full: nothing committed, no temporaries" || bad "disk full left: $(ls -A "$d")"
 # disk full on the last file: the files already written are not committed either
 d="$tmp/full2"; mkdir -p "$d"
-if run_expect 4 "cannot write" -- sh -c 'ln -s /dev/full "$1/.summary.json.tmp.$$" && exec "$2" run "$3" -o "$1"' \
-     sh "$d" "$BPSIM" "$good"; then ok "disk full on summary.json: exit 4"
+if run_expect 4 "No space left on device" -- env LD_PRELOAD="$shim" BPSIM_SHIM_NAME=summary.json \
+     BPSIM_SHIM_MODE=full "$BPSIM" run "$good" -o "$d"; then ok "disk full on summary.json: exit 4"
 else bad "disk full on summary.json: exit $rc: $(head -c 300 "$tmp/err")"; fi
 no_outputs "$d" && ok "disk full on summary.json: history.csv and snapshots.csv not committed" ||
   bad "disk full on summary.json left: $(ls -A "$d")"
@@ -201,7 +208,7 @@ no_outputs "$d" && ok "disk full on summary.json: history.csv and snapshots.csv 
 mkdir -p "$tmp/tfs"
 if mount -t tmpfs -o size=16k tmpfs "$tmp/tfs" 2>/dev/null; then
   mounted="$tmp/tfs"
-  expect 4 "disk full" "16 KB tmpfs, 2000-row history" -- \
+  expect 4 "No space left on device" "16 KB tmpfs, 2000-row history" -- \
     "$BPSIM" run "$good" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$tmp/tfs/o"
   no_outputs "$tmp/tfs/o" && ok "full tmpfs: nothing left" || bad "full tmpfs left: $(ls -A "$tmp/tfs/o")"
   if mount -o remount,ro "$tmp/tfs" 2>/dev/null; then
@@ -250,36 +257,27 @@ for sig in INT TERM; do
   else bad "SIG$sig: status $st (the run finished before the signal?)"; fi
   no_outputs "$d" && ok "SIG$sig during the integration: no files" || bad "SIG$sig left: $(ls -A "$d")"
 done
-# during the writing: a FIFO under a temporary name holds bpsim there; signal it.
-#   - history.csv (the first file): a reader takes 10 bytes, then keeps the FIFO open,
-#     so bpsim blocks inside its write; SIGINT and SIGHUP;
-#   - summary.json (the last file, no reader): bpsim blocks in its open, with the
-#     temporaries of history.csv and snapshots.csv already written; SIGTERM.
+# during the writing: the shim (tests/preload/io_shim.c) holds bpsim there; signal it.
+#   - history.csv (the first file): its descriptor is a FIFO nobody reads, so bpsim
+#     blocks inside a write once the pipe is full; SIGINT and SIGHUP;
+#   - summary.json (the last file): bpsim blocks in its open, with the temporaries of
+#     history.csv and snapshots.csv already written; SIGTERM.
 # Each must exit 128 + signal, commit nothing and remove every temporary.
 wdflt=$dflt; [ "$dflt" = env ] || wdflt="env --default-signal=INT,TERM,HUP"
-for spec in INT:history.csv TERM:summary.json HUP:history.csv; do
-  sig=${spec%%:*}; f=${spec#*:}
-  d="$tmp/sig-write-$sig"; mkdir -p "$d"; rm -f "$tmp/reading"
-  sh -c 'mkfifo "$1/.$5.tmp.$$" && exec $4 "$2" run "$3" --set solver.t_end_s=20 --set output.dt_s=0.01 -o "$1"' \
-    sh "$d" "$BPSIM" "$good" "$wdflt" "$f" >/dev/null 2>&1 &
+for spec in INT:history.csv:fifo TERM:summary.json:hold HUP:history.csv:fifo; do
+  sig=${spec%%:*}; f=${spec#*:}; mode=${f#*:}; f=${f%%:*}
+  d="$tmp/sig-write-$sig"; mkdir -p "$d"; rm -f "$tmp/reading" "$tmp/fifo"; mkfifo "$tmp/fifo"
+  $wdflt LD_PRELOAD="$shim" BPSIM_SHIM_NAME=$f BPSIM_SHIM_MODE=$mode BPSIM_SHIM_FIFO="$tmp/fifo" \
+    BPSIM_SHIM_MARK="$tmp/reading" "$BPSIM" run "$good" --set solver.t_end_s=20 \
+    --set output.dt_s=0.01 -o "$d" >/dev/null 2>&1 &
   pid=$!
-  i=0; while [ ! -p "$d/.$f.tmp.$pid" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done
-  reader=""
-  if [ "$f" = history.csv ]; then
-    ( { head -c 10 >/dev/null; : > "$tmp/reading"; sleep 20; } < "$d/.$f.tmp.$pid" ) &
-    reader=$!
-  else   # the two files before summary.json are written: bpsim waits in open()
-    ( j=0; while [ ! -e "$d/.snapshots.csv.tmp.$pid" ] && [ $j -lt 400 ]; do sleep 0.05; j=$((j+1)); done
-      [ -e "$d/.snapshots.csv.tmp.$pid" ] && : > "$tmp/reading" ) &
-    reader=$!
-  fi
   i=0; while [ ! -e "$tmp/reading" ] && [ $i -lt 200 ]; do sleep 0.1; i=$((i+1)); done
   if [ -e "$tmp/reading" ]; then
-    sleep 0.2
+    sleep 0.5
     kill -s $sig $pid 2>/dev/null
     ( sleep 20; kill -9 $pid 2>/dev/null ) & dog=$!
     wait $pid; st=$?
-    kill $dog $reader 2>/dev/null; wait $dog 2>/dev/null; wait $reader 2>/dev/null
+    kill $dog 2>/dev/null; wait $dog 2>/dev/null
     want=130; [ $sig = TERM ] && want=143; [ $sig = HUP ] && want=129
     [ $st -eq $want ] && ok "SIG$sig while writing $f ends the run (status $st)" ||
       bad "SIG$sig while writing $f: status $st, want $want"
@@ -289,8 +287,8 @@ for spec in INT:history.csv TERM:summary.json HUP:history.csv; do
     [ $st -ne 0 ] && echo "       (left behind: $(ls -A "$d" | tr '\n' ' '))"
     fixed I "SIG$sig while writing $f: the temporary files are removed" $st
   else
-    kill $pid $reader 2>/dev/null; wait $pid 2>/dev/null; wait $reader 2>/dev/null
-    bad "SIG$sig while writing $f: bpsim never reached the write (FIFO set-up failed)"
+    kill $pid 2>/dev/null; wait $pid 2>/dev/null
+    bad "SIG$sig while writing $f: bpsim never reached the write (shim set-up failed)"
   fi
 done
 

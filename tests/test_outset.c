@@ -1,7 +1,9 @@
 /* test_outset.c - the atomic output sets of table.c and their signal handling:
  *
- *   - commit renames every temporary into place, abort removes them all; a rename that
- *     fails (the final name is a non-empty directory) leaves no temporary behind;
+ *   - commit renames every temporary into place, abort removes them all; a final name
+ *     that is a directory is refused before the first rename (nothing replaced, no
+ *     temporary left); a rename that fails after others (a directory planted during the
+ *     commit) rolls the earlier ones back: the previous files are in place again;
  *   - the registry of live temporaries: entries are freed by commit and abort, a full
  *     registry (64 entries) still hands out working temporaries, unregistered;
  *   - bp_outset_catch_signals, in forked children (each must die of the signal):
@@ -38,6 +40,14 @@ static int write_text(const char *path, const char *text)
     return fclose(fp) || bad ? -1 : 0;
 }
 
+/* Open the set in dir if it is not open yet, then add file name with text. */
+static int add_text(bp_outset *o, const char *dir, const char *name, const char *text)
+{
+    char err[512];
+    if (!o->open && bp_outset_open(o, dir, NULL, err, sizeof err)) return -1;
+    return bp_outset_text(o, name, text, err, sizeof err);
+}
+
 static int has_text(const char *dir, const char *name, const char *text)
 {
     char path[1200], buf[256] = "";
@@ -58,14 +68,15 @@ static int exists(const char *dir, const char *name)
     return !lstat(path, &st);
 }
 
-/* Number of entries of dir whose name contains ".tmp." (-1 if unreadable). */
+/* Number of entries of dir that are temporaries (safefs.h; -1 if unreadable). */
 static int n_temporaries(const char *dir)
 {
     DIR *d = opendir(dir);
     if (!d) return -1;
     int n = 0;
     for (struct dirent *e; (e = readdir(d));)
-        n += strstr(e->d_name, ".tmp.") != NULL;
+        n += e->d_name[0] == '.' && strlen(e->d_name) > 4 &&
+             !strcmp(e->d_name + strlen(e->d_name) - 4, ".tmp");
     closedir(d);
     return n;
 }
@@ -97,7 +108,7 @@ static const char *const texts[3] = {"a,b\n1,2\n", "x\n3\n", "{}\n"};
 static int write_three(bp_outset *o, const char *dir)
 {
     for (int k = 0; k < 3; ++k)
-        if (write_text(bp_outset_add(o, dir, names[k]), texts[k])) return -1;
+        if (add_text(o, dir, names[k], texts[k])) return -1;
     return 0;
 }
 
@@ -228,6 +239,19 @@ static int child_fork(const char *dir)
 
 /* -- the checks ---------------------------------------------------------------------- */
 
+static char plant_at[800];
+
+/* After the first rename, plant a non-empty directory at the third final name. */
+static void hook_plant(int renamed, void *ctx)
+{
+    (void)ctx;
+    if (renamed != 1) return;
+    char keep[900];
+    mkdir(plant_at, 0777);
+    snprintf(keep, sizeof keep, "%s/keep", plant_at);
+    write_text(keep, "x");
+}
+
 static void test_plain(void)
 {
     char dir[700], err[512];
@@ -246,7 +270,7 @@ static void test_plain(void)
     bp_outset_abort(&a);
     CHECK("abort removes every temporary", n_entries(dir) == 0 && a.n == 0);
 
-    /* the second final name is a non-empty directory: its rename fails */
+    /* the second final name is a non-empty directory: refused before any rename */
     make_dir(dir, sizeof dir, "renamefail");
     char sub[800];
     snprintf(sub, sizeof sub, "%s/%s", dir, names[1]);
@@ -254,18 +278,34 @@ static void test_plain(void)
     snprintf(sub, sizeof sub, "%s/%s/keep", dir, names[1]);
     write_text(sub, "x");
     bp_outset r = {0};
-    CHECK("rename failure: written", !write_three(&r, dir));
+    CHECK("directory at a final name: written", !write_three(&r, dir));
     int rc = bp_outset_commit(&r, err, sizeof err);
-    CHECK("rename failure: commit returns -1 with the names", rc == -1 &&
-          strstr(err, "cannot rename") && strstr(err, names[1]));
-    CHECK("rename failure: no temporary left", n_temporaries(dir) == 0);
-    CHECK("rename failure: the file renamed before it stays (documented)",
-          has_text(dir, names[0], texts[0]) && !exists(dir, names[2]));
+    CHECK("directory at a final name: commit returns -1 naming it", rc == -1 &&
+          strstr(err, "is a directory") && strstr(err, names[1]));
+    CHECK("directory at a final name: no temporary left", n_temporaries(dir) == 0);
+    CHECK("directory at a final name: nothing replaced (checked before the first rename)",
+          !exists(dir, names[0]) && !exists(dir, names[2]));
+
+    /* a rename that fails after the first (a directory planted during the commit): the
+     * first file is rolled back to its previous content */
+    make_dir(dir, sizeof dir, "rollback");
+    snprintf(sub, sizeof sub, "%s/%s", dir, names[0]);
+    write_text(sub, "old\n");
+    bp_outset b = {0};
+    CHECK("rollback: written", !write_three(&b, dir));
+    snprintf(plant_at, sizeof plant_at, "%s/%s", dir, names[2]);
+    bp_outset_set_commit_hook(hook_plant, NULL);
+    rc = bp_outset_commit(&b, err, sizeof err);
+    bp_outset_set_commit_hook(NULL, NULL);
+    CHECK("rollback: the commit fails naming the file", rc == -1 && strstr(err, names[2]));
+    CHECK("rollback: the previous history.csv is back, nothing else replaced",
+          has_text(dir, names[0], "old\n") && !exists(dir, names[1]));
+    CHECK("rollback: no temporary left", n_temporaries(dir) == 0);
 }
 
 static void test_registry(void)
 {
-    char dir[700];
+    char dir[700], err[256];
     make_dir(dir, sizeof dir, "registry");
     static bp_outset o[5];
     memset(o, 0, sizeof o);
@@ -274,20 +314,19 @@ static void test_registry(void)
         for (int k = 0; k < 16; ++k) {
             char name[32];
             snprintf(name, sizeof name, "f%d_%d", s, k);
-            const char *p = bp_outset_add(&o[s], dir, name);
-            ok &= p && !write_text(p, "x");
+            ok &= !add_text(&o[s], dir, name, "x");
             registered += o[s].slot[k] > 0;
         }
     CHECK("80 temporaries handed out and written", ok && n_temporaries(dir) == 80);
     CHECK("the registry holds 64 of them", registered == 64);
-    CHECK("a set holds 16 files", bp_outset_add(&o[0], dir, "one-more") == NULL);
+    CHECK("a set holds 16 files", bp_outset_file(&o[0], "one-more", err, sizeof err) == NULL);
     for (int s = 0; s < 5; ++s) bp_outset_abort(&o[s]);
     CHECK("abort frees every entry and file", n_entries(dir) == 0);
     bp_outset q = {0};
     for (int k = 0; k < 16; ++k) {
         char name[32];
         snprintf(name, sizeof name, "g%d", k);
-        write_text(bp_outset_add(&q, dir, name), "x");
+        add_text(&q, dir, name, "x");
     }
     int all = 1;
     for (int k = 0; k < 16; ++k) all &= q.slot[k] > 0;

@@ -88,15 +88,16 @@ pk=$(col "$tmp/kh/sweep.csv" wL_peak_m)
 hm=$(awk -F, 'NR > 1 { v = $3 < 0 ? -$3 : $3; if (v > m) m = v } END { printf "%.10g", m }' "$tmp/kh/histories/p00000000/history.csv" 2>/dev/null)
 [ -n "$hm" ] && [ "$pk" = "$hm" ] && [ -f "$tmp/kh/histories/p00000000/summary.json" ]
 check $? "--keep-histories writes the point's history; its max |wL| is the row's wL_peak_m ($pk)"
-# orphans of killed writers (bp_outset's ".NAME.tmp.PID" under histories/, the store's
-# ".NAME.HOST.PID.tmp") are removed on --resume once older than a minute; fresh ones stay
+# orphans of killed writers (temporaries ".NAME.HOST.PID.RRRRRRRR.tmp" of the names bpsim
+# writes, under histories/ too) are removed on --resume once older than a minute; fresh ones stay
 h="$tmp/kh/histories/p00000000"
-: > "$h/.history.csv.tmp.99999"; : > "$tmp/kh/.sweep.csv.host.99999.tmp"; : > "$h/.summary.json.tmp.99998"
-touch -d '2 minutes ago' "$h/.history.csv.tmp.99999" "$tmp/kh/.sweep.csv.host.99999.tmp"
+: > "$h/.history.csv.host.99999.0badf00d.tmp"; : > "$tmp/kh/.sweep.csv.host.99999.deadbeef.tmp"
+: > "$h/.summary.json.host.99998.00c0ffee.tmp"
+touch -d '2 minutes ago' "$h/.history.csv.host.99999.0badf00d.tmp" "$tmp/kh/.sweep.csv.host.99999.deadbeef.tmp"
 "$BPSIM" sweep "$case_ini" --vary beam.mu_r=50 --keep-histories -o "$tmp/kh" --resume 2>/dev/null
-[ ! -e "$h/.history.csv.tmp.99999" ] && [ ! -e "$tmp/kh/.sweep.csv.host.99999.tmp" ] && [ -e "$h/.summary.json.tmp.99998" ]
+[ ! -e "$h/.history.csv.host.99999.0badf00d.tmp" ] && [ ! -e "$tmp/kh/.sweep.csv.host.99999.deadbeef.tmp" ] && [ -e "$h/.summary.json.host.99998.00c0ffee.tmp" ]
 check $? "--resume removes orphaned temporaries older than a minute (histories too), keeps fresh ones"
-rm -f "$h/.summary.json.tmp.99998"
+rm -f "$h/.summary.json.host.99998.00c0ffee.tmp"
 
 echo "-- 2. interrupted sweeps resume to the same file"
 slow_ini="$tmp/slow.ini"

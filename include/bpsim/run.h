@@ -45,5 +45,10 @@ void bp_run_peak(const bp_table *t, int col, double *max_abs, double *t_at);
  * Returns 0 or -1 (err filled). */
 int bp_run_write(const bp_case *c, const bp_model *m, const bp_run_result *r,
                  const char *dir, char *err, size_t errlen);
+/* The same into dir/sub, where every component of sub is a directory bpsim owns (created,
+ * never followed through a symbolic link: the variants of compare, a sweep's
+ * histories/pNNNNNNNN). */
+int bp_run_write_in(const bp_case *c, const bp_model *m, const bp_run_result *r,
+                    const char *dir, const char *sub, char *err, size_t errlen);
 
 #endif

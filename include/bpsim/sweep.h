@@ -65,6 +65,10 @@ void bp_sweep_point_index(const bp_sweep_plan *p, long i, int idx[BP_SWEEP_MAX_A
  * beam.kappa_o) is an error.  Returns 0 or 2 (err filled). */
 int bp_sweep_point_case(const bp_sweep_plan *p, long i, bp_case *c, bp_case_error *err);
 
+/* Point i's row of plan.csv: "I,V1,...,Vk" (the varied values as given).  0 or -1 when
+ * it does not fit in len. */
+int bp_sweep_plan_row(const bp_sweep_plan *p, long i, char *row, size_t len);
+
 /* The header of sweep.csv (and of plan.csv with columns = 0: point + varied keys). */
 int bp_sweep_header(const bp_sweep_plan *p, int full, char *buf, size_t len);
 /* Number of columns of a result row. */
@@ -89,7 +93,8 @@ void bp_sweep_cache_get_stats(const bp_sweep_cache *k, bp_sweep_cache_stats *st)
 
 /* Compute point i and format its result row (no trailing newline) into line.  A point
  * that fails still gives a row: NaN results and status "<class>: <reason>".  hist_dir:
- * when not NULL, the run's history.csv / summary.json go to hist_dir/pNNNNNNNN/.
+ * when not NULL (the sweep directory), the run's history.csv / summary.json go to
+ * hist_dir/histories/pNNNNNNNN/ (directories bpsim owns: never followed as links).
  * Returns 1 when the point's status is ok, 0 when it failed, -1 if line is too short. */
 int bp_sweep_run_point(const bp_sweep_plan *p, long i, bp_sweep_cache *k,
                        const char *hist_dir, char *line, size_t len);
@@ -127,8 +132,29 @@ int bp_sweep_store_put(const char *dir, const char *fingerprint, long i, int ok,
  * of another sweep: ignored, it will be recomputed). */
 int bp_sweep_store_get(const char *dir, const char *fingerprint, long i, int *ok,
                        char *line, size_t len);
-/* Remove temporaries left behind by killed writers (older than a minute). */
+/* The descriptor of DIR/points (not through a link) or -1; for bp_sweep_store_get_at. */
+int bp_sweep_store_points(const char *dir);
+/* bp_sweep_store_get on the descriptor of DIR/points (pfd < 0: nothing stored); why
+ * (may be NULL) says what is wrong with a damaged file. */
+int bp_sweep_store_get_at(int pfd, const char *fingerprint, long i, int *ok, char *line,
+                          size_t len, char *why, size_t whylen);
+/* Check a stored row against the sweep (docs/reliability.md §7): ncols CSV fields (the
+ * quoted status may hold commas), the point index and varied values exactly as plan_row
+ * (the point's row of plan.csv: "I,V1,...") lists them, numbers in the numeric fields,
+ * and a status that agrees with the point file's header (ok: "ok").  Returns 0, or -1
+ * with the reason in why. */
+int bp_sweep_row_check(const char *line, int ncols, const char *plan_row, int ok, char *why,
+                       size_t len);
+/* Remove the temporaries of killed writers older than a minute: only files whose whole
+ * name is a bpsim temporary (safefs.h) of a name bpsim writes there (plan.csv, plan.txt,
+ * sweep.csv; points/pNNNNNNNN.csv; histories/pNNNNNNNN/{history.csv,snapshots.csv,
+ * summary.json}). */
 void bp_sweep_store_clean(const char *dir);
+/* Create DIR and lock DIR/.bpsim-sweep.lock with flock for the rest of the process:
+ * exclusively for a whole sweep, shared (shared != 0) for --shard, --point and --plan,
+ * which may run side by side.  Returns 0, 2 ("another bpsim sweep (pid N) is using DIR")
+ * or 4 (I/O). */
+int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen);
 
 /* Join the points of one sweep stored in n_dirs directories (same fingerprint) into
  * out_dir/sweep.csv in point order, atomically; out_dir also receives the plan and, when

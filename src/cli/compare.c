@@ -188,10 +188,9 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
     }
     if (ref < 0)
         ref = 0;
-    char dir[1100];
-    snprintf(dir, sizeof dir, "%s", out_dir ? out_dir : "");
-    if (!out_dir)
-        snprintf(dir, sizeof dir, "out/%s-compare", base.name);
+    char dflt[sizeof base.name + 16];
+    snprintf(dflt, sizeof dflt, "out/%s-compare", base.name);
+    const char *dir = out_dir ? out_dir : dflt;   /* any length: never truncated */
     int failures = 0;
     for (int i = 0; i < nv; ++i) {
         bp_case c = base;
@@ -217,9 +216,8 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
         if (!rc)
             rc = bp_run(&c, m, &v[i].r, v[i].err, sizeof v[i].err);
         if (!rc) {
-            char sub[1200], werr[512];
-            snprintf(sub, sizeof sub, "%s/%s", dir, v[i].name);
-            if (bp_run_write(&c, m, &v[i].r, sub, werr, sizeof werr)) {
+            char werr[1024];
+            if (bp_run_write_in(&c, m, &v[i].r, dir, v[i].name, werr, sizeof werr)) {
                 fprintf(stderr, "bpsim compare: %s\n", werr);
                 bp_model_free(m);
                 for (int k = 0; k <= i; ++k) bp_run_result_free(&v[k].r);
@@ -239,18 +237,13 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
     }
     /* the table */
     FILE *txt = NULL;
-    char path[1300];
-    bp_outset o = {0};
+    bp_outset o;
     char err[1024];
-    if (bp_mkdir_p(dir, err, sizeof err)) {
+    if (bp_outset_open(&o, dir, NULL, err, sizeof err) ||
+        !(txt = bp_outset_file(&o, "compare.csv", err, sizeof err))) {
+        bp_outset_abort(&o);
         fprintf(stderr, "bpsim compare: %s\n", err);
-        free(v);
-        return CLI_EXIT_IO;
-    }
-    const char *tmp = bp_outset_add(&o, dir, "compare.csv");
-    txt = fopen(tmp, "w");
-    if (!txt) {
-        fprintf(stderr, "bpsim compare: cannot write %s\n", tmp);
+        for (int i = 0; i < nv; ++i) bp_run_result_free(&v[i].r);
         free(v);
         return CLI_EXIT_IO;
     }
@@ -294,21 +287,15 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
                    quantities[q].label, pk, tp, rms, mx, st->steps, v[i].r.wall_s);
         }
     }
-    int bad = ferror(txt) != 0;
-    if (fclose(txt))
-        bad = 1;
-    if (bad || bp_outset_commit(&o, err, sizeof err)) {
-        bp_outset_abort(&o);
-        fprintf(stderr, "bpsim compare: cannot write %s/compare.csv\n", dir);
+    if (bp_outset_commit(&o, err, sizeof err)) {   /* closes txt, reports its errors */
+        fprintf(stderr, "bpsim compare: cannot write %s/compare.csv: %s\n", dir, err);
         failures = -1;
     } else {
-        snprintf(path, sizeof path, "%s/compare.csv", dir);
         if (failures)
-            printf("bpsim compare: %d %s, %d failed (see above) -> %s\n", nv,
-                   CLI_PL(nv, "variant"), failures,
-                   path);
+            printf("bpsim compare: %d %s, %d failed (see above) -> %s/compare.csv\n", nv,
+                   CLI_PL(nv, "variant"), failures, dir);
         else
-            printf("bpsim compare: %d %s -> %s\n", nv, CLI_PL(nv, "variant"), path);
+            printf("bpsim compare: %d %s -> %s/compare.csv\n", nv, CLI_PL(nv, "variant"), dir);
     }
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);

@@ -22,6 +22,7 @@
 #include "bpsim/case.h"
 #include "bpsim/model.h"
 #include "bpsim/run.h"
+#include "bpsim/scriptpath.h"
 #include "cli/cli.h"
 
 #define MAX_LADDER 64
@@ -253,50 +254,30 @@ static void fmt_num(char *buf, size_t len, double v, int digits)
     else snprintf(buf, len, "%.*g", digits, v);
 }
 
-/* Where scripts/plot-converge.sh is: $BPSIM_SCRIPTS, next to the binary (installed:
- * ../libexec/bpsim, docs/install.md; in the build tree: ../scripts), or ./scripts.
- * Returns 0 with the path, or -1. */
-static int find_plot_script(char *buf, size_t len)
-{
-    const char *env = getenv("BPSIM_SCRIPTS");
-    if (env) {
-        snprintf(buf, len, "%s/plot-converge.sh", env);
-        if (!access(buf, R_OK)) return 0;
-    }
-    char exe[1024];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = 0;
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = 0;
-            snprintf(buf, len, "%s/../libexec/bpsim/plot-converge.sh", exe);
-            if (!access(buf, R_OK)) return 0;
-            snprintf(buf, len, "%s/../scripts/plot-converge.sh", exe);
-            if (!access(buf, R_OK)) return 0;
-        }
-    }
-    snprintf(buf, len, "scripts/plot-converge.sh");
-    return access(buf, R_OK) ? -1 : 0;
-}
-
+/* Run plot-converge.sh DIR, found beside the executable only (scriptpath.h) and run by
+ * /bin/sh with DIR as its argument (never pasted into a command line); the script hands
+ * DIR to gnuplot as data (docs/reliability.md §4).  Returns 0 when the plot was made. */
 static int run_plot(const char *dir)
 {
-    char script[1200];
-    if (find_plot_script(script, sizeof script)) {
-        fprintf(stderr, "bpsim converge: scripts/plot-converge.sh not found (set BPSIM_SCRIPTS "
-                "to the scripts directory): no work-precision plot\n");
-        return -1;
+    char *script;
+    if (bp_script_find("plot-converge.sh", &script)) {
+        fprintf(stderr, "bpsim converge: plot-converge.sh not found beside the executable "
+                "(../scripts/ or ../libexec/bpsim/): no work-precision plot\n");
+        return -2;
     }
     fflush(stdout);
     fflush(stderr);
     pid_t pid = fork();
-    if (pid < 0) return -1;
+    if (pid < 0) {
+        free(script);
+        return -1;
+    }
     if (pid == 0) {
         dup2(STDERR_FILENO, STDOUT_FILENO);   /* keep stdout for the table */
-        execlp("sh", "sh", script, dir, (char *)NULL);
+        execl("/bin/sh", "sh", script, dir, (char *)NULL);
         _exit(127);
     }
+    free(script);
     int status;
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
@@ -324,16 +305,10 @@ static int write_outputs(const char *dir, const conv_rows *R, const char *slopes
                          const char *text)
 {
     char err[1024];
-    bp_outset o = {0};
-    if (bp_mkdir_p(dir, err, sizeof err)) {
-        fprintf(stderr, "bpsim converge: %s\n", err);
-        return CLI_EXIT_IO;
-    }
-    const char *p1 = bp_outset_add(&o, dir, "converge.csv");
-    const char *p2 = bp_outset_add(&o, dir, "converge_slopes.csv");
-    const char *p3 = bp_outset_add(&o, dir, "converge.txt");
-    FILE *f1 = fopen(p1, "w"), *f2 = fopen(p2, "w"), *f3 = fopen(p3, "w");
-    int bad = !f1 || !f2 || !f3;
+    bp_outset o;
+    FILE *f1 = NULL;
+    int bad = bp_outset_open(&o, dir, NULL, err, sizeof err) ||
+              !(f1 = bp_outset_file(&o, "converge.csv", err, sizeof err));
     if (!bad) {
         fprintf(f1, "study,method,linear_solver,rtol,modes,output,err_max_abs,err_rms,"
                 "err_max_rel,wall_time_s,steps,rhs_evals,jac_evals,status\n");
@@ -349,19 +324,13 @@ static int write_outputs(const char *dir, const conv_rows *R, const char *slopes
             csv_status(f1, w->status);
             fputc('\n', f1);
         }
-        fputs(slopes_csv, f2);
-        fputs(text, f3);
-    }
-    FILE *files[3] = {f1, f2, f3};
-    for (int k = 0; k < 3; ++k) {
-        if (!files[k]) continue;
-        if (ferror(files[k])) bad = 1;
-        if (fclose(files[k])) bad = 1;
+        /* write errors of f1 stay in its error flag: the commit reports them */
+        bad = bp_outset_text(&o, "converge_slopes.csv", slopes_csv, err, sizeof err) ||
+              bp_outset_text(&o, "converge.txt", text, err, sizeof err);
     }
     if (bad || bp_outset_commit(&o, err, sizeof err)) {
         bp_outset_abort(&o);
-        fprintf(stderr, "bpsim converge: cannot write the study into %s (%s)\n", dir,
-                bad ? strerror(errno) : err);
+        fprintf(stderr, "bpsim converge: cannot write the study into %s (%s)\n", dir, err);
         return CLI_EXIT_IO;
     }
     return 0;
@@ -650,9 +619,9 @@ static int converge_study(conv_args a)
                   w->method, w->solver, w->output, !strcmp(w->study, "rtol") ? "rtol" : "modes",
                   slope, fitted, CLI_PL(fitted, "point"));
     }
-    char dir[1100];
-    if (a.out_dir) snprintf(dir, sizeof dir, "%s", a.out_dir);
-    else snprintf(dir, sizeof dir, "out/%s-converge", c.name);
+    char dflt[sizeof c.name + 16];
+    snprintf(dflt, sizeof dflt, "out/%s-converge", c.name);
+    const char *dir = a.out_dir ? a.out_dir : dflt;   /* any length: never truncated */
     int rc = 0;
     if (T.bad || S.bad) {
         rc = cli_nomem("converge");
@@ -665,9 +634,10 @@ static int converge_study(conv_args a)
         int n_runs = R.n / (n_out ? n_out : 1);
         printf("bpsim: converge %s: %d %s -> %s/converge.csv", c.name, n_runs,
                CLI_PL(n_runs, "run"), dir);
-        if (!a.no_plot && run_plot(dir) == 0)
+        int plot = a.no_plot ? 1 : run_plot(dir);
+        if (!plot)
             printf(", %s/work_precision.png", dir);
-        else if (!a.no_plot)
+        else if (plot == -1)
             fprintf(stderr, "bpsim converge: the work-precision plot was not made (needs gnuplot:"
                     " make deps; then sh scripts/plot-converge.sh %s)\n", dir);
         printf("\n");

@@ -91,10 +91,10 @@ static int write_tables(int n, const bp_table *const *t, const char *dir,
                         const char *const *name)
 {
     char err[1024];
-    bp_outset o = {0};
-    int bad = bp_mkdir_p(dir, err, sizeof err);
+    bp_outset o;
+    int bad = bp_outset_open(&o, dir, NULL, err, sizeof err);
     for (int k = 0; k < n && !bad; ++k)
-        bad = bp_table_write_csv(t[k], bp_outset_add(&o, dir, name[k]), err, sizeof err);
+        bad = bp_outset_table(&o, name[k], t[k], err, sizeof err);
     if (bad || bp_outset_commit(&o, err, sizeof err)) {
         bp_outset_abort(&o);
         fprintf(stderr, "bpsim: %s\n", err);

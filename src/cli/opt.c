@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bpsim/safefs.h"
 #include "cli/cli.h"
 
 static void *field(void *args, size_t off) { return (char *)args + off; }
@@ -98,6 +99,10 @@ static int store(const cli_opt *o, const char *label, const char *v, void *args,
         *(int *)field(args, o->off) = o->ival;
         return 0;
     case CLI_K_STR:
+        /* a directory (-o DIR): "" or blanks would address "/points" and the like */
+        if (o->metavar && !strcmp(o->metavar, "DIR") &&
+            bp_fs_check_out_path(v, label, err, errlen))
+            return -1;
         *(const char **)field(args, o->off) = v;
         return 0;
     case CLI_K_LIST: {

@@ -55,11 +55,9 @@ static int run_main(const cli_command *cmd, int npos, char **pos, void *args)
     int rc = load(pos[0], a, &c);
     if (rc)
         return rc;
-    char dir[1100];
-    if (a->out_dir)
-        snprintf(dir, sizeof dir, "%s", a->out_dir);
-    else
-        snprintf(dir, sizeof dir, "out/%s", bpsim_case_name(c));
+    char dflt[300];   /* the case's name is at most 255 characters */
+    snprintf(dflt, sizeof dflt, "out/%s", bpsim_case_name(c));
+    const char *dir = a->out_dir ? a->out_dir : dflt;   /* any length: never truncated */
     bpsim_result *r = NULL;
     bpsim_error e;
     bpsim_stats st;

@@ -117,9 +117,9 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
         if (loud) fprintf(stderr, "bpsim sweep: %s\n", err);
         return CLI_EXIT_BADINPUT;
     }
-    char dir[1100];
-    if (a.dir) snprintf(dir, sizeof dir, "%s", a.dir);
-    else snprintf(dir, sizeof dir, "out/%s-sweep", p.case_name);
+    char dflt[sizeof p.case_name + 16];
+    snprintf(dflt, sizeof dflt, "out/%s-sweep", p.case_name);
+    const char *dir = a.dir ? a.dir : dflt;   /* any length: never truncated */
     bp_sweep_opts o = {.dir = dir, .jobs = a.jobs, .resume = a.resume,
                        .retry_failed = a.retry_failed, .keep_histories = a.keep_histories,
                        .do_fsync = a.do_fsync, .shard_k = a.shard_k, .shard_n = a.shard_n,
@@ -134,7 +134,8 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
     }
     if (a.plan_only) {
         if (rank == 0) {
-            rc = bp_sweep_store_open(dir, &p, err, sizeof err);
+            rc = bp_sweep_store_lock(dir, 1, err, sizeof err);
+            if (!rc) rc = bp_sweep_store_open(dir, &p, err, sizeof err);
             if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
             else printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n",
                         p.n_points, CLI_PL(p.n_points, "point"), p.fingerprint, dir);
@@ -145,7 +146,9 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
     memset(&st, 0, sizeof st);
     long n_todo = 0, *todo = NULL;
     if (rank == 0) {
-        rc = bp_sweep_store_open(dir, &p, err, sizeof err);
+        /* a whole sweep owns DIR; shards and single points may share it */
+        rc = bp_sweep_store_lock(dir, a.shard_n > 0 || a.point >= 0, err, sizeof err);
+        if (!rc) rc = bp_sweep_store_open(dir, &p, err, sizeof err);
         if (!rc) {
             bp_sweep_store_clean(dir);
             todo = bp_sweep_todo(&p, &o, &n_todo, &st);
