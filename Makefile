@@ -186,7 +186,7 @@ valgrind: deps-qa
 	@set -e; for c in cases/*.ini; do \
 	  case $$c in cases/modes-*) cmd=modes;; *) cmd=run;; esac; \
 	  echo "== valgrind bpsim $$cmd $$c"; \
-	  valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
+	  OPENBLAS_NUM_THREADS=1 valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect \
 	    $(BIN) $$cmd $$c -o $(BUILD)/valgrind/$$(basename $$c .ini) >/dev/null; \
 	done; echo "bpsim: valgrind clean"
 

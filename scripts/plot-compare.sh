@@ -5,24 +5,34 @@
 set -eu
 dir=${1:?usage: plot-compare.sh DIR}
 command -v gnuplot >/dev/null 2>&1 || { echo "plot-compare: gnuplot not found (make deps)"; exit 1; }
-variants=$(for d in "$dir"/*/; do [ -f "$d/history.csv" ] && basename "$d"; done | tr '\n' ' ')
+# Nothing from the directory name is pasted into the gnuplot script: DIR reaches gnuplot as
+# ARG1 (and its name, for the title, as ARG2) of `gnuplot -c`, which it only ever treats
+# as strings; a variant is plotted only when its name is letters, digits and _ . + - (the
+# names bpsim compare gives), so it can be written into the script (docs/reliability.md §4).
+variants=""
+for d in "$dir"/*/; do
+  [ -f "$d/history.csv" ] || continue
+  v=$(basename -- "$d")
+  case $v in *[!A-Za-z0-9_.+-]*) echo "plot-compare: skipping the directory '$v' (not a variant name)" >&2; continue ;; esac
+  variants="$variants $v"
+done
 [ -n "$variants" ] || { echo "plot-compare: no variant histories under $dir"; exit 1; }
 # gnuplot column numbers by name, looked up per file (models append different columns)
 colnum() { head -1 "$1" | tr ',' '\n' | grep -n -x "$2" | cut -d: -f1; }
 plot_cmd() { # column-name ylabel-scale
   sep=""; cmd=""
   for v in $variants; do
-    f="$dir/$v/history.csv"; c=$(colnum "$f" "$1" || true)
+    c=$(colnum "$dir/$v/history.csv" "$1" || true)
     [ -n "$c" ] || continue
-    cmd="$cmd$sep\"$f\" every ::1 using 1:(\$$c*$2) with lines lw 1.2 title \"$v\""; sep=", "
+    cmd="$cmd${sep}ARG1.'/$v/history.csv' every ::1 using 1:(\$$c*$2) with lines lw 1.2 title '$v'"; sep=", "
   done
   echo "$cmd"
 }
-gnuplot <<EOF
+gnuplot -c /dev/stdin "$dir" "$(basename -- "$dir")" <<EOF
 set terminal pngcairo size 1200,1400 font ",10" noenhanced
-set output "$dir/compare_overlay.png"
+set output ARG1.'/compare_overlay.png'
 set datafile separator ","
-set multiplot layout 3,2 title "bpsim compare: $(basename "$dir") (paper Fig. 8 layout)"
+set multiplot layout 3,2 title 'bpsim compare: '.ARG2.' (paper Fig. 8 layout)'
 set grid
 set xlabel "t (s)"
 set key top right font ",8"

@@ -42,11 +42,16 @@ END {
 }' "$csv"
 read -r xmin xmax runs < "$tmp/range"
 logx=$(awk -v a="$xmin" -v b="$xmax" 'BEGIN { print (a > 0 && b / a > 20) ? "set logscale x" : "unset logscale x" }')
+# Nothing taken from the directory name or the data is pasted into the gnuplot scripts:
+# paths reach gnuplot as ARG1 (DIR), ARG2 (the scratch directory) and ARG3 (DIR's name,
+# for the titles) of `gnuplot -c`, which it only ever treats as strings; the mu_r labels
+# are reduced to letters, digits and _ . + = - (docs/reliability.md §4).
+safe() { printf '%s' "$1" | tr -c 'A-Za-z0-9_.+=-' '_'; }
 series=""
 i=0
 while read -r mu; do
   i=$((i + 1))
-  series="$series $i:$mu"
+  series="$series $i:$(safe "$mu")"
 done < "$tmp/series"
 
 plot_modes() {   # $1 = column offset of mode 1 (2 w~, 5 kappa/pi, 8 wL/wmx, 11 log10 yp/wmx)
@@ -54,7 +59,7 @@ plot_modes() {   # $1 = column offset of mode 1 (2 w~, 5 kappa/pi, 8 wL/wmx, 11 
   for s in $series; do
     k=${s%%:*}; mu=${s#*:}
     for j in 1 2 3; do
-      cmd="$cmd${cmd:+, }'$tmp/mu_$k.dat' using 1:$(($1 + j - 1)) with lines lw 2 dt $k lc $j title 'mode $j, mu_r = $mu'"
+      cmd="$cmd${cmd:+, }ARG2.'/mu_$k.dat' using 1:$(($1 + j - 1)) with lines lw 2 dt $k lc $j title 'mode $j, mu_r = $mu'"
     done
   done
   echo "plot $cmd"
@@ -62,8 +67,8 @@ plot_modes() {   # $1 = column offset of mode 1 (2 w~, 5 kappa/pi, 8 wL/wmx, 11 
 
 {
   echo "set terminal pngcairo size 1200,900 font ',10' noenhanced"
-  echo "set output '$dir/fig3_modes_vs_kappa_o.png'"
-  echo "set multiplot layout 2,2 title 'Paper Fig. 3 from the sweep $(basename "$dir"): the first three modes against kappa_o'"
+  echo "set output ARG1.'/fig3_modes_vs_kappa_o.png'"
+  echo "set multiplot layout 2,2 title 'Paper Fig. 3 from the sweep '.ARG3.': the first three modes against kappa_o'"
   echo "set grid; set xlabel 'kappa_o'; $logx; set key outside right"
   echo "set logscale y; set title 'w~ = omega / omega_o'"; plot_modes 2
   echo "unset logscale y; set title 'kappa / pi'"; plot_modes 5
@@ -71,7 +76,7 @@ plot_modes() {   # $1 = column offset of mode 1 (2 w~, 5 kappa/pi, 8 wL/wmx, 11 
   echo "set title 'log10(yp / w_mx) (pendulum-mass amplitude)'"; plot_modes 11
   echo "unset multiplot"
 } > "$tmp/fig3.gp"
-gnuplot "$tmp/fig3.gp"
+gnuplot -c "$tmp/fig3.gp" "$dir" "$tmp" "$(basename -- "$dir")"
 made="$dir/fig3_modes_vs_kappa_o.png"
 
 if [ "$runs" = 1 ]; then
@@ -79,14 +84,14 @@ if [ "$runs" = 1 ]; then
     cmd=""
     for s in $series; do
       k=${s%%:*}; mu=${s#*:}
-      cmd="$cmd${cmd:+, }'$tmp/mu_$k.dat' using 1:(\$$1*$2) with linespoints pt 7 ps 0.5 lw 2 lc $k title 'mu_r = $mu'"
+      cmd="$cmd${cmd:+, }ARG2.'/mu_$k.dat' using 1:(\$$1*$2) with linespoints pt 7 ps 0.5 lw 2 lc $k title 'mu_r = $mu'"
     done
     echo "plot $cmd"
   }
   {
     echo "set terminal pngcairo size 1200,900 font ',10' noenhanced"
-    echo "set output '$dir/stiffness_sweep.png'"
-    echo "set multiplot layout 2,2 title 'Stiffness study $(basename "$dir"): transient response against kappa_o'"
+    echo "set output ARG1.'/stiffness_sweep.png'"
+    echo "set multiplot layout 2,2 title 'Stiffness study '.ARG3.': transient response against kappa_o'"
     echo "set grid; set xlabel 'kappa_o'; $logx; set key top right"
     echo "set title 'peak tip displacement max |wL|'; set ylabel 'cm'"; plot_col 14 100
     echo "set title 'peak pendulum angle max |phi|'; set ylabel 'rad'"; plot_col 15 1
@@ -94,7 +99,7 @@ if [ "$runs" = 1 ]; then
     echo "set autoscale y; set title 'time of the deepest dip'; set ylabel 's'"; plot_col 17 1
     echo "unset multiplot"
   } > "$tmp/stiff.gp"
-  gnuplot "$tmp/stiff.gp"
+  gnuplot -c "$tmp/stiff.gp" "$dir" "$tmp" "$(basename -- "$dir")"
   made="$made $dir/stiffness_sweep.png"
 fi
 echo "plot-sweep: wrote $made"

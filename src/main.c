@@ -52,6 +52,7 @@ static int help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    cli_one_blas_thread(argv);   /* may execute bpsim again, with OPENBLAS_NUM_THREADS=1 */
     if (argc < 2) {
         cli_print_overview(stderr);
         return CLI_EXIT_BADINPUT;

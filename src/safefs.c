@@ -14,6 +14,15 @@
 #include <time.h>
 #include <unistd.h>
 
+const char *bp_fs_abbrev(const char *path, char buf[BP_FS_ABBREV])
+{
+    size_t n = strlen(path);
+    if (n < BP_FS_ABBREV - 8)
+        return path;
+    snprintf(buf, BP_FS_ABBREV, "...%s", path + n - 300);
+    return buf;
+}
+
 int bp_fs_check_out_path(const char *path, const char *what, char *err, size_t errlen)
 {
     const char *s = path;
@@ -41,7 +50,9 @@ int bp_fs_mkdir_p(const char *dir, char *err, size_t errlen)
         char saved = *p;
         *p = 0;
         if (mkdir(buf, 0777) && errno != EEXIST) {
-            snprintf(err, errlen, "cannot create directory %s: %s", buf, strerror(errno));
+            char ab[BP_FS_ABBREV];
+            snprintf(err, errlen, "cannot create directory %s: %s", bp_fs_abbrev(buf, ab),
+                     strerror(errno));
             rc = -1;
             break;
         }
@@ -51,11 +62,13 @@ int bp_fs_mkdir_p(const char *dir, char *err, size_t errlen)
     }
     free(buf);
     struct stat st;
+    char ab[BP_FS_ABBREV];
     if (!rc && stat(dir, &st)) {
-        snprintf(err, errlen, "cannot use directory %s: %s", dir, strerror(errno));
+        snprintf(err, errlen, "cannot use directory %s: %s", bp_fs_abbrev(dir, ab),
+                 strerror(errno));
         rc = -1;
     } else if (!rc && !S_ISDIR(st.st_mode)) {
-        snprintf(err, errlen, "%s is not a directory", dir);
+        snprintf(err, errlen, "%s is not a directory", bp_fs_abbrev(dir, ab));
         rc = -1;
     }
     return rc;
@@ -66,6 +79,8 @@ int bp_fs_mkdir_p(const char *dir, char *err, size_t errlen)
 static int open_component(int parent, const char *label, const char *name, int create,
                           char *err, size_t errlen)
 {
+    char ab[BP_FS_ABBREV];
+    label = bp_fs_abbrev(label, ab);
     if (create && mkdirat(parent, name, 0777) && errno != EEXIST) {
         snprintf(err, errlen, "cannot create directory %s/%s: %s", label, name,
                  strerror(errno));
@@ -90,7 +105,9 @@ int bp_fs_open_dir(const char *dir, const char *sub, int create, char *err, size
         return -1;
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd < 0) {
-        snprintf(err, errlen, "cannot open directory %s: %s", dir, strerror(errno));
+        char ab[BP_FS_ABBREV];
+        snprintf(err, errlen, "cannot open directory %s: %s", bp_fs_abbrev(dir, ab),
+                 strerror(errno));
         return -1;
     }
     if (!sub)
@@ -154,6 +171,8 @@ int bp_fs_open_temp(int dirfd, const char *tmp)
 int bp_fs_create_temp(int dirfd, const char *label, const char *name, char *tmp,
                       char *err, size_t errlen)
 {
+    char ab[BP_FS_ABBREV];
+    label = bp_fs_abbrev(label, ab);
     for (int attempt = 0; attempt < 100; ++attempt) {
         if (bp_fs_temp_name(name, tmp)) {
             snprintf(err, errlen, "internal: output name %s is too long", name);
@@ -174,6 +193,8 @@ int bp_fs_create_temp(int dirfd, const char *label, const char *name, char *tmp,
 int bp_fs_check_replaceable(int dirfd, const char *label, const char *name, char *err,
                             size_t errlen)
 {
+    char ab[BP_FS_ABBREV];
+    label = bp_fs_abbrev(label, ab);
     struct stat st;
     if (fstatat(dirfd, name, &st, AT_SYMLINK_NOFOLLOW)) {
         if (errno == ENOENT)
@@ -205,9 +226,10 @@ int bp_fs_write_atomic(int dirfd, const char *label, const char *name,
                        const char *const *parts, int n, int do_fsync, char *err,
                        size_t errlen)
 {
-    char tmp[BP_FS_NAME_MAX];
+    char tmp[BP_FS_NAME_MAX], ab[BP_FS_ABBREV];
     if (bp_fs_check_replaceable(dirfd, label, name, err, errlen))
         return -1;
+    label = bp_fs_abbrev(label, ab);
     int fd = bp_fs_create_temp(dirfd, label, name, tmp, err, errlen);
     if (fd < 0)
         return -1;

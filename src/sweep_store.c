@@ -250,44 +250,43 @@ static const char *field_end(const char *s)
 int bp_sweep_row_check(const char *line, int ncols, const char *plan_row, int ok, char *why,
                        size_t len)
 {
-    int n = 0, n_plan = 0;
+    int n = 1;
+    for (const char *e = field_end(line); *e == ','; e = field_end(e + 1)) ++n;
+    if (n != ncols) {
+        snprintf(why, len, "has %d fields where the sweep has %d", n, ncols);
+        return -1;
+    }
+    int n_plan = 0;
     for (const char *q = plan_row; q; q = strchr(q, ',')) { ++n_plan; ++q; }
     const char *s = line, *pr = plan_row;
-    for (;;) {
+    for (int k = 1; k <= ncols; ++k) {
         const char *e = field_end(s);
-        size_t fl = (size_t)(e - s);
-        ++n;
-        if (n <= n_plan) {              /* point index and varied values: as in plan.csv */
-            size_t pl = strcspn(pr, ",");
-            if (fl != pl || strncmp(s, pr, pl)) {
-                snprintf(why, len, "field %d is '%.*s', the plan has '%.*s'", n,
-                         (int)(fl > 60 ? 60 : fl), s, (int)(pl > 60 ? 60 : pl), pr);
+        int fl = (int)(e - s), show = fl > 60 ? 60 : fl;
+        if (k <= n_plan) {              /* point index and varied values: as in plan.csv */
+            int pl = (int)strcspn(pr, ",");
+            if (fl != pl || strncmp(s, pr, (size_t)pl)) {
+                snprintf(why, len, "has '%.*s' in field %d where plan.csv has '%.*s'", show, s,
+                         k, pl > 60 ? 60 : pl, pr);
                 return -1;
             }
             pr += pl + (pr[pl] == ',');
-        } else if (n == ncols - 1) {    /* the status, quoted */
+        } else if (k == ncols - 1) {    /* the status, quoted */
             int is_ok = fl == 4 && !strncmp(s, "\"ok\"", 4);
             if (fl < 3 || s[0] != '"' || s[fl - 1] != '"' || is_ok != ok) {
-                snprintf(why, len, "its status %.*s disagrees with the header's %s",
-                         (int)(fl > 60 ? 60 : fl), s, ok ? "ok" : "failed");
+                snprintf(why, len, "has the status %.*s but its header says %s", show, s,
+                         ok ? "ok" : "failed");
                 return -1;
             }
         } else {                        /* a number (nan allowed) */
             char num[64], *end;
-            snprintf(num, sizeof num, "%.*s", (int)(fl < 63 ? fl : 63), s);
+            snprintf(num, sizeof num, "%.*s", fl < 63 ? fl : 63, s);
             strtod(num, &end);
             if (!fl || fl > 63 || *end) {
-                snprintf(why, len, "field %d ('%.*s') is not a number", n,
-                         (int)(fl > 60 ? 60 : fl), s);
+                snprintf(why, len, "has '%.*s' in field %d, not a number", show, s, k);
                 return -1;
             }
         }
-        if (*e != ',') break;
-        s = e + 1;
-    }
-    if (n != ncols) {
-        snprintf(why, len, "it has %d fields, the sweep has %d", n, ncols);
-        return -1;
+        s = *e ? e + 1 : e;
     }
     return 0;
 }

@@ -272,6 +272,10 @@ int bp_outset_open(bp_outset *o, const char *dir, const char *sub, char *err, si
         memcpy(o->label + ld + 1, sub, ls - 1);
     }
     o->label[ld + ls] = 0;
+    char ab[BP_FS_ABBREV];
+    const char *shown = bp_fs_abbrev(o->label, ab);
+    if (shown != o->label)   /* messages only: keep the reason after the path in view */
+        memmove(o->label, shown, strlen(shown) + 1);
     o->dirfd = bp_fs_open_dir(dir, sub, 1, err, errlen);
     if (o->dirfd < 0)
         return -1;

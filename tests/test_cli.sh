@@ -124,7 +124,7 @@ h=$(head -1 "$tmp/run/history.csv")
   ok "history.csv header" || bad "history header: $h"
 python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); assert d['peaks']['wL_m']['max_abs']>0 and 'steps' in d['solver']" \
   && ok "summary.json has peaks and solver statistics" || bad "summary.json"
-ls -a "$tmp/run" | grep -q '\.tmp\.' && bad "temporary files left" || ok "no temporary files left"
+ls -a "$tmp/run" | grep -q '^\..*\.tmp$' && bad "temporary files left" || ok "no temporary files left"
 expect 0 "" "modes -o" -- "$BPSIM" modes "$good" --modes 3 -o "$tmp/modes"
 h=$(head -1 "$tmp/modes/modes.csv")
 [ "$h" = "mode,omega_rad_s,w_tilde,kappa_over_pi,wL_over_wmx,log10_yp_over_wmx,Njj,Nbj" ] && ok "modes.csv header" || bad "modes header: $h"

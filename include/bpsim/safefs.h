@@ -21,6 +21,11 @@
 /* Longest file name bpsim creates (a temporary of its longest output name), with NUL. */
 #define BP_FS_NAME_MAX 160
 
+/* A path for a message: itself when it is short, else "..." and its last 300 characters,
+ * so that the reason after it (the errno text) always fits in the message. */
+#define BP_FS_ABBREV 320
+const char *bp_fs_abbrev(const char *path, char buf[BP_FS_ABBREV]);
+
 /* Refuse an output path that is empty or all blanks ("-o ''" would otherwise address
  * "/points" and the like).  what names the option in the message.  Returns 0 or -1. */
 int bp_fs_check_out_path(const char *path, const char *what, char *err, size_t errlen);

@@ -118,6 +118,10 @@ void cli_print_overview(FILE *out);
  * it could not be written. */
 int cli_print_man(FILE *out);
 
+/* One BLAS thread (blas_threads.c): when OPENBLAS_NUM_THREADS is not 1, set it and
+ * execute /proc/self/exe again with the same argv (returns only when that fails). */
+void cli_one_blas_thread(char **argv);
+
 /* The registry (main.c): every subcommand, NULL-terminated. */
 extern const cli_command *const cli_commands[];
 
