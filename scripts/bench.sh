@@ -94,5 +94,8 @@ done
     --out "$OUT" --section all $REPS
 "$PY" scripts/peer/bench.py --bpsim "$BUILD/bpsim" --floors "$BUILD/bench" --out "$OUT" "$@"
 motion_section $REPS
-{ echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; echo; cat "$OUT/motion.md"; } >> "$OUT/bench.md"
+# appended through a new temporary (mktemp: O_EXCL, random name) renamed over bench.md
+t=$(mktemp "$OUT/.bench.md.XXXXXXXX.tmp")
+{ cat "$OUT/bench.md"; echo; cat "$OUT/sweep.md"; echo; cat "$OUT/crossover.md"; echo; cat "$OUT/motion.md"; } > "$t" &&
+  chmod 644 "$t" && mv -f "$t" "$OUT/bench.md" || { rm -f "$t"; exit 1; }
 echo "bench: appended the throughput and base-motion sections to $OUT/bench.md"

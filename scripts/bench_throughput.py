@@ -26,6 +26,7 @@ import resource
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 sys.dont_write_bytecode = True
@@ -56,11 +57,28 @@ def busy_cores(seconds=1.0):
     return (os.cpu_count() or 1) * (1.0 - (i1 - i0) / tot) if tot > 0 else math.nan
 
 
+def write_atomic(path, text):
+    """Write text to path atomically: a new temporary in the same directory (mkstemp:
+    O_EXCL, a random name, never through a planted link), then a rename over path
+    (docs/reliability.md, section 1)."""
+    d, base = os.path.split(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix="." + base + ".", suffix=".tmp", dir=d)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
 def write_report(path, md):
-    """Write a markdown report atomically (temporary name, then rename) and print it."""
-    with open(path + ".tmp", "w") as f:
-        f.write(md + "\n")
-    os.replace(path + ".tmp", path)
+    """Write a markdown report atomically and print it."""
+    write_atomic(path, md + "\n")
     print("\n" + md)
     log(f"wrote {path}")
 
@@ -147,8 +165,8 @@ def sec_sweep(args):
             f"rows identical: {identical}")
     info["busy_after"] = busy_cores()
     info["load_after"] = os.getloadavg()
-    with open(os.path.join(args.out, "sweep.json"), "w") as f:
-        json.dump({"info": info, "sweeps": res}, f, indent=1)
+    write_atomic(os.path.join(args.out, "sweep.json"),
+                 json.dumps({"info": info, "sweeps": res}, indent=1))
     L = ["## Sweep throughput (worker reuse on / off)\n",
          f"`bpsim sweep cases/stiffness-sweep.ini --vary ... -j J`: points/s = points / wall "
          f"time of the whole command; CPU = user + system time of bpsim and its workers per "

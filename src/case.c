@@ -1146,6 +1146,11 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
                  bp_case *c, bp_case_error *err)
 {
     load_begin(path, c, err);
+    if (strlen(path) >= sizeof c->path) {   /* kept whole: records resolve against it */
+        set_err(err, "", 0, "", "", "the case file's path is %zu characters long (at most "
+                "%zu)", strlen(path), sizeof c->path - 1);
+        return 2;
+    }
     FILE *fp = fopen(path, "r");
     if (!fp) {
         set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));

@@ -268,6 +268,11 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
                        int modes_only, char *err, size_t errlen)
 {
     memset(p, 0, sizeof *p);
+    if (strlen(case_path) >= sizeof p->case_path) {   /* never truncated */
+        snprintf(err, errlen, "the case file's path is %zu characters long (at most %zu)",
+                 strlen(case_path), sizeof p->case_path - 1);
+        return 2;
+    }
     snprintf(p->case_path, sizeof p->case_path, "%s", case_path);
     const char *base = strrchr(case_path, '/');
     snprintf(p->case_name, sizeof p->case_name, "%s", base ? base + 1 : case_path);

@@ -140,6 +140,13 @@ check $? "a ${#long}-character -o directory: exit $rc, the three files under the
 "$BPSIM" sweep "$good" --vary beam.mu_r=50,5 -j 1 --no-progress -o "$long/sw" 2>/dev/null; rc=$?
 [ $rc = 0 ] && [ -f "$long/sw/sweep.csv" ] && [ -f "$long/sw/points/p00000001.csv" ]
 check $? "a sweep under it: exit $rc, sweep.csv and the point files"
+lc="$long/case.ini"; cp "$good" "$lc"
+"$BPSIM" run "$lc" -o "$tmp/lc" >/dev/null 2>"$tmp/err"; rc=$?
+"$BPSIM" sweep "$lc" --vary beam.mu_r=50 -o "$tmp/lcs" >/dev/null 2>"$tmp/err2"; rc2=$?
+[ $rc = 2 ] && [ $rc2 = 2 ] && grep -q "path is ${#lc} characters" "$tmp/err" &&
+  grep -q "path is ${#lc} characters" "$tmp/err2" &&
+  [ ! -e "$tmp/lc" ]
+check $? "a case file under it: run and sweep refuse the path with its length (exits $rc, $rc2), never read a truncated one"
 huge="$long"; while [ ${#huge} -lt 5000 ]; do huge="$huge/$(printf '%0200d' 0)"; done
 "$BPSIM" run "$good" -o "$huge" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc = 4 ] && grep -q "File name too long" "$tmp/err"

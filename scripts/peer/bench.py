@@ -509,7 +509,7 @@ def load_sweep(out):
 
 # one measure of the other processes' load for both bench scripts
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from bench_throughput import busy_cores as others_busy_cores, write_report  # noqa: E402
+from bench_throughput import busy_cores as others_busy_cores, write_atomic, write_report  # noqa: E402
 
 
 def machine_info(bpsim):
@@ -858,11 +858,11 @@ def main():
     info["busy_end"] = others_busy_cores()
     info["total_s"] = time.perf_counter() - T_START
     info["load_end"] = os.getloadavg()
-    with open(os.path.join(args.out, "bench.json"), "w") as f:
-        json.dump({"info": info, "s1": s1, "s2": s2, "s3": s3, "s4": s4, "s4b": s4b, "s5": s5,
-                   "s6": s6, "s7": s7, "have_coupled": have_coupled, "have_sweep": have_sweep,
-                   "t_fig8": t_fig8}, f, default=lambda o: float(o) if isinstance(o, np.floating)
-                  else str(o))
+    write_atomic(os.path.join(args.out, "bench.json"),
+                 json.dumps({"info": info, "s1": s1, "s2": s2, "s3": s3, "s4": s4, "s4b": s4b,
+                             "s5": s5, "s6": s6, "s7": s7, "have_coupled": have_coupled,
+                             "have_sweep": have_sweep, "t_fig8": t_fig8},
+                            default=lambda o: float(o) if isinstance(o, np.floating) else str(o)))
     md = report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_fig8, s7)
     write_report(os.path.join(args.out, "bench.md"), md)
 
