@@ -61,7 +61,9 @@ done
 # on CVODE against the sine -> $OUT/motion.md (written whole, then renamed)
 motion_section() {
     mkdir -p "$OUT"
-    "$BUILD/bench/motion_bench" cases "$@" > "$OUT/motion.md.tmp" && mv "$OUT/motion.md.tmp" "$OUT/motion.md"
+    m=$(mktemp "$OUT/.motion.md.XXXXXXXX.tmp")   # O_EXCL, random name
+    "$BUILD/bench/motion_bench" cases "$@" > "$m" && chmod 644 "$m" && mv -f "$m" "$OUT/motion.md" ||
+        { rm -f "$m"; return 1; }
     cat "$OUT/motion.md"
 }
 if [ "$ONLY" = motion ]; then

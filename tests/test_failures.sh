@@ -65,6 +65,11 @@ no_temporaries() { ! ls -A "$1" 2>/dev/null | grep -q '^\..*\.tmp$'; }
 shim="$tmp/io_shim.so"
 ${CC:-cc} -shared -fPIC -o "$shim" "$(dirname "$0")/preload/io_shim.c" -ldl ||
   { echo "test_failures: cannot build the I/O shim"; exit 1; }
+# under AddressSanitizer a preloaded library comes before its runtime: allow that
+case ${BPSIM_XCFLAGS:-} in
+  *sanitize=address*) ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0"
+                      export ASAN_OPTIONS ;;
+esac
 
 good="$tmp/good.ini"
 cat > "$good" <<'EOF'
