@@ -1,5 +1,5 @@
 /* scriptpath.h - where bpsim finds its helper scripts (scripts/plot-*.sh;
- * docs/reliability.md §4): only beside its own executable, never in the working directory
+ * docs/reliability.md §5): only beside its own executable, never in the working directory
  * or on PATH, so a script planted where bpsim happens to run is never executed. */
 #ifndef BPSIM_SCRIPTPATH_H
 #define BPSIM_SCRIPTPATH_H

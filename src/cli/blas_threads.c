@@ -1,4 +1,4 @@
-/* blas_threads.c - one BLAS thread for the whole process (docs/reliability.md §8).
+/* blas_threads.c - one BLAS thread for the whole process (docs/reliability.md §10).
  *
  * bpsim's dense algebra is small (LAPACKE on problems of a few hundred unknowns at most)
  * and its parallelism is processes (sweep workers), so BLAS threads only cost.  They can
