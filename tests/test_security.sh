@@ -186,17 +186,18 @@ d="$tmp/two"
 "$BPSIM" sweep "$slow" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err1" & p1=$!
 i=0; while [ ! -s "$d/.bpsim-sweep.lock" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i+1)); done
 "$BPSIM" sweep "$slow" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err2"; rc2=$?
-wait $p1; rc1=$?
-[ $rc1 = 0 ] && [ $rc2 = 2 ] && grep -q "another bpsim sweep (pid $p1) is using $d" "$tmp/err2"
-check $? "the second sweep into a new DIR: exit $rc2 naming pid $p1 ($(head -c 160 "$tmp/err2")); the first completes (exit $rc1)"
+kill -TERM $p1 2>/dev/null; wait $p1; rc1=$?
+[ $rc2 = 2 ] && grep -q "another bpsim sweep (pid $p1) is using $d" "$tmp/err2" && [ $rc1 = 143 ]
+check $? "a second sweep into the first's new DIR: exit $rc2 naming pid $p1 ($(head -c 160 "$tmp/err2")); the first ran on (exit $rc1 on our SIGTERM)"
 d="$tmp/two-at-once"
-"$BPSIM" sweep "$good" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err1" & p1=$!
-"$BPSIM" sweep "$good" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err2" & p2=$!
-wait $p1; rc1=$?; wait $p2; rc2=$?
-{ [ $rc1 = 0 ] && [ $rc2 = 2 ] && grep -q "another bpsim sweep" "$tmp/err2"; } ||
-{ [ $rc2 = 0 ] && [ $rc1 = 2 ] && grep -q "another bpsim sweep" "$tmp/err1"; } ||
-{ [ $rc1 = 0 ] && [ $rc2 = 0 ]; }   # the first may finish before the second starts
-check $? "two sweeps started at once: one runs, the other is refused (exits $rc1, $rc2)"
+"$BPSIM" sweep "$slow" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err1" & p1=$!
+"$BPSIM" sweep "$slow" --vary beam.kappa_o=1:3:6 -j 1 --no-progress -o "$d" 2>"$tmp/err2" & p2=$!
+i=0; while ! grep -q "another bpsim sweep" "$tmp/err1" "$tmp/err2" 2>/dev/null && [ $i -lt 200 ]; do
+  sleep 0.05; i=$((i+1)); done
+sleep 0.5; kill -TERM $p1 $p2 2>/dev/null; wait $p1; rc1=$?; wait $p2; rc2=$?
+{ [ $rc1 = 143 ] && [ $rc2 = 2 ] && grep -q "another bpsim sweep (pid $p1)" "$tmp/err2"; } ||
+{ [ $rc2 = 143 ] && [ $rc1 = 2 ] && grep -q "another bpsim sweep (pid $p2)" "$tmp/err1"; }
+check $? "two sweeps started at once into one new DIR: one runs, the other is refused naming it (exits $rc1, $rc2)"
 
 echo "-- 9. --resume validates every stored row"
 d="$tmp/resume"
