@@ -150,9 +150,11 @@ check: deps
 	$(MAKE) --no-print-directory all
 	$(MAKE) --no-print-directory test
 
+# the C tests run the library with one BLAS thread, as bpsim runs (docs/reliability.md
+# §10), so what they compute in-process is what the executable computes
 test: $(BIN) $(SO) $(RUN_BIN) $(FAILALLOC)
 	@fail=0; for t in $(RUN_BIN); do \
-	  echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; \
+	  echo "== $$t"; OPENBLAS_NUM_THREADS=1 $$t || { echo "FAILED: $$t"; fail=1; }; \
 	done; \
 	for s in $(RUN_SH); do \
 	  echo "== $$s"; BPSIM=$(BIN) BPSIM_XCFLAGS="$(XCFLAGS)" BP_FAILALLOC=$(FAILALLOC) sh $$s || \

@@ -219,13 +219,16 @@ check $? "each message says what is wrong (field count, varied value vs plan.csv
 echo "-- 10. a low address-space limit: the run exits"
 if sh -c 'ulimit -v 200000 && exec "$1" keys' sh "$BPSIM" >/dev/null 2>&1; then
   d="$tmp/ulimit"
-  ( ulimit -v 100000; exec timeout 60 "$BPSIM" run "$root/cases/paper.ini" -o "$d" ) >/dev/null 2>&1; rc=$?
+  # without OPENBLAS_NUM_THREADS in the environment: bpsim must see to it itself
+  ( ulimit -v 100000; exec env -u OPENBLAS_NUM_THREADS timeout 60 "$BPSIM" run \
+      "$root/cases/paper.ini" -o "$d" ) >/dev/null 2>&1; rc=$?
   [ $rc = 0 ] && [ -f "$d/summary.json" ]
   check $? "ulimit -v 100000: the paper case runs and exits (exit $rc; 124 = hung until timeout)"
 else
   # a sanitizer build reserves more address space than any low limit allows: it must
   # still end, with an error
-  ( ulimit -v 100000; exec timeout 60 "$BPSIM" run "$root/cases/paper.ini" -o "$tmp/ulimit" ) >/dev/null 2>&1; rc=$?
+  ( ulimit -v 100000; exec env -u OPENBLAS_NUM_THREADS timeout 60 "$BPSIM" run \
+      "$root/cases/paper.ini" -o "$tmp/ulimit" ) >/dev/null 2>&1; rc=$?
   [ $rc != 124 ]
   check $? "ulimit -v 100000 (sanitizer build): the process ends (exit $rc)"
 fi
