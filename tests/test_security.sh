@@ -93,6 +93,13 @@ check $? "converge -o with quotes and system(): exit $rc, work_precision.png mad
 [ $rc = 0 ] && [ -f "$W/paper/fig4_beam_pendulum.png" ] && [ -f "$W/paper/fig6_snapshots.png" ] &&
   [ -f "$W/modes-fig2/fig2_mode_shapes.png" ]
 check $? "plot-all.sh on such a directory: exit $rc, figures made"
+mkdir -p "$W/paper-gravity"; cp "$W/paper/history.csv" "$W/paper-gravity/history.csv"
+for g in "" -hanging; do
+  "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 3 -o "$W/modes-fig3-mu50$g" >/dev/null 2>&1
+done
+( cd "$tmp/cwd" && sh "$root/scripts/plot-gravity.sh" "$W" >/dev/null 2>&1 ); rc=$?
+[ $rc = 0 ] && [ -f "$W/paper-gravity/gravity_wL_yp.png" ] && [ -f "$W/gravity_fig3_w_tilde.png" ]
+check $? "plot-gravity.sh on such a directory: exit $rc, both overlays made"
 "$BPSIM" compare "$good" --models linear,delayed --delays 0.01 --set cable.EA_N=44.5 \
   --set cable.density_kg_m3=1100 -o "$W/cmp" >/dev/null 2>&1
 ( cd "$tmp/cwd" && sh "$root/scripts/plot-compare.sh" "$W/cmp" >/dev/null 2>&1 ); rc=$?
