@@ -94,6 +94,12 @@ static bpsim_status case_new(const char *path, const char *text, size_t len,
         free(c);
         return bp_api_fail(err, BPSIM_ERR_NOMEM, "out of memory");
     }
+    if (strlen(path) >= sizeof c->path) {   /* never truncated: records resolve against it */
+        size_t n = strlen(path), max = sizeof c->path - 1;
+        bpsim_case_free(c);
+        return bp_api_fail(err, BPSIM_ERR_INPUT, "the case file's path is %zu characters long "
+                           "(at most %zu)", n, max);
+    }
     snprintf(c->path, sizeof c->path, "%s", path);
     const char *base = strrchr(path, '/');
     snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);

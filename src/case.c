@@ -1130,27 +1130,31 @@ static int load_stream(FILE *fp, const char *path, int n_set, const char *const 
     return modes_only == BP_CASE_PARSE_ONLY ? 0 : validate_ctx(&p, modes_only);
 }
 
-/* Defaults, then the case's path and name (the basename without its extension). */
-static void load_begin(const char *path, bp_case *c, bp_case_error *err)
+/* Defaults, then the case's path and name (the basename without its extension).  A path
+ * longer than c->path is refused, never truncated (records resolve against it).
+ * Returns 0 or 2. */
+static int load_begin(const char *path, bp_case *c, bp_case_error *err)
 {
     memset(err, 0, sizeof *err);
     bp_case_defaults(c);
+    if (strlen(path) >= sizeof c->path) {
+        set_err(err, "", 0, "", "", "the case file's path is %zu characters long (at most "
+                "%zu)", strlen(path), sizeof c->path - 1);
+        return 2;
+    }
     snprintf(c->path, sizeof c->path, "%s", path);
     const char *base = strrchr(path, '/');
     snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
     char *dot = strrchr(c->name, '.');
     if (dot && dot != c->name) *dot = 0;
+    return 0;
 }
 
 int bp_case_load(const char *path, int n_set, const char *const *set, int modes_only,
                  bp_case *c, bp_case_error *err)
 {
-    load_begin(path, c, err);
-    if (strlen(path) >= sizeof c->path) {   /* kept whole: records resolve against it */
-        set_err(err, "", 0, "", "", "the case file's path is %zu characters long (at most "
-                "%zu)", strlen(path), sizeof c->path - 1);
+    if (load_begin(path, c, err))
         return 2;
-    }
     FILE *fp = fopen(path, "r");
     if (!fp) {
         set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
@@ -1216,7 +1220,8 @@ int bp_case_read_text(const char *path, char **text, size_t *len, bp_case_error 
 int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
                       const char *const *set, int modes_only, bp_case *c, bp_case_error *err)
 {
-    load_begin(path, c, err);
+    if (load_begin(path, c, err))
+        return 2;
     /* fmemopen refuses an empty buffer: an empty case is one blank line */
     FILE *fp = len ? fmemopen((void *)text, len, "r") : fmemopen("\n", 1, "r");
     if (!fp) {

@@ -15,5 +15,9 @@ case ${BPSIM_XCFLAGS:-} in
     ASAN_OPTIONS=detect_leaks=0
     export LD_PRELOAD ASAN_OPTIONS ;;
 esac
+# bpsim computes with one BLAS thread (docs/reliability.md §10): the library in the
+# interpreter must too, for its results to equal the command line's field for field
+OPENBLAS_NUM_THREADS=1
+export OPENBLAS_NUM_THREADS
 BPSIM="$B/bpsim" BPSIM_LIB="$B/libbpsim.so.0" PYTHONPATH="$here/python" PYTHONDONTWRITEBYTECODE=1 \
     /usr/bin/python3 tests/test_python.py
