@@ -45,12 +45,13 @@ VERSION  := $(shell sed -n 's/^\#define BPSIM_VERSION "\(.*\)"/\1/p' include/bps
 SOMAJOR  := $(shell sed -n 's/^\#define BPSIM_VERSION_MAJOR \([0-9]*\)/\1/p' include/bpsim/bpsim.h)
 
 # -- sources ------------------------------------------------------------------
-# the library: src/*.c but main.c; the command layer: src/cli/*.c (+ main.c), only in
+# the library: src/LAYER/*.c but src/cli (docs/architecture.md); the command layer:
+# src/cli/*.c, only in
 # the executable
-LIB_SRC   = $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_SRC   = $(filter-out src/cli/%,$(wildcard src/*/*.c))
 LIB_OBJ   = $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
 LIB       = $(BUILD)/libbpsim.a
-CLI_SRC   = src/main.c $(wildcard src/cli/*.c)
+CLI_SRC   = $(wildcard src/cli/*.c)
 CLI_OBJ   = $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 SONAME    = libbpsim.so.$(SOMAJOR)
 SO        = $(BUILD)/libbpsim.so.$(VERSION)
@@ -96,15 +97,16 @@ deps:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
-$(BUILD)/obj/%.o: src/%.c | $(BUILD)/obj $(BUILD)/obj/cli
+$(BUILD)/obj/%.o: src/%.c
+	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(DEPFLAGS) $(CFLAGS) -c $< -o $@
 $(BUILD)/obj/support/%.o: tests/support/%.c | $(BUILD)/obj/support
 	$(CC) $(CPPFLAGS) $(DEPFLAGS) -Itests $(CFLAGS) -c $< -o $@
 $(LIB): $(LIB_OBJ)
 	rm -f $@; $(AR) rcs $@ $^
 # the shared library exports the public interface only (bpsim.h: bpsim_*)
-$(SO): $(LIB_OBJ) src/libbpsim.map
-	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/libbpsim.map \
+$(SO): $(LIB_OBJ) src/api/libbpsim.map
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) -Wl,--version-script=src/api/libbpsim.map \
 	  $(LIB_OBJ) $(LDLIBS) -o $@
 	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
 	ln -sf $(SONAME) $(BUILD)/libbpsim.so

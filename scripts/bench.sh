@@ -30,7 +30,7 @@ OUT=${BENCH_OUT:-out/bench}
 PY=/usr/bin/python3     # Debian's interpreter: python3-scipy is installed for it
 
 # the Makefile's flags and libraries
-CPPFLAGS="-Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
+CPPFLAGS="-Iinclude -Isrc -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
 CFLAGS="-std=c11 -O2 -g -Wall -Wextra -Werror -Wshadow -Wpointer-arith -Wstrict-prototypes \
 -Wmissing-prototypes -Wformat=2 -Wundef -Wvla"
 LDLIBS="-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunmatrixdense \

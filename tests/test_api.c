@@ -21,10 +21,10 @@
 #include <unistd.h>
 
 #include "bpsim/bpsim.h"
-#include "bpsim/case.h"
-#include "bpsim/flexmodes.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "io/case.h"
+#include "modes/flexmodes.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 
 static bpsim_case *load(const char *path, const char *const *set, int n_set)

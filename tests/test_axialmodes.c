@@ -1,12 +1,12 @@
 /* test_axialmodes.c - checks of the coupled bar + cable + mass extensional modes
- * (src/axialmodes.c) against independent results: the boundary conditions evaluated from the
- * shapes, the rigid-bar limit (the cable-alone spectrum of src/cablemodes.c, itself checked in
+ * (src/modes/axialmodes.c) against independent results: the boundary conditions evaluated from the
+ * shapes, the rigid-bar limit (the cable-alone spectrum of src/modes/cablemodes.c, itself checked in
  * test_cablemodes) and its first-order perturbation, quadrature of the defining integrals, and
  * a finite-element bar + cable + mass model (linear 2-node elements, consistent mass) solved
  * with LAPACKE_dsygv and by Sturm (LDL^T inertia) counts over 10 .. 1e5 rad/s.  One line per
  * check; exit status 1 if any check fails. */
-#include "bpsim/axialmodes.h"
-#include "bpsim/cablemodes.h"
+#include "modes/axialmodes.h"
+#include "modes/cablemodes.h"
 
 #include <float.h>
 #include <math.h>

@@ -1,10 +1,10 @@
-/* test_cablemodes.c - checks of the cable/tip-mass modal math (src/cablemodes.c) against
+/* test_cablemodes.c - checks of the cable/tip-mass modal math (src/modes/cablemodes.c) against
  * results obtained independently: asymptotic limits derived by hand, a long-double bisection
  * of the dispersion relation, Gauss-Legendre quadrature of the defining integrals, and a
  * finite-element model (linear 2-node bar elements, consistent mass) solved with
  * LAPACKE_dsygv and by Sturm (LDL^T inertia) counts.  One line per check; exit status 1 if
  * any check fails. */
-#include "bpsim/cablemodes.h"
+#include "modes/cablemodes.h"
 
 #include <float.h>
 #include <math.h>

@@ -23,10 +23,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bpsim/case.h"
-#include "bpsim/converge.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "io/case.h"
+#include "batch/converge.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 
 typedef struct {

@@ -34,12 +34,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/base.h"
-#include "bpsim/case.h"
-#include "bpsim/coupled.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/solver.h"
+#include "excite/base.h"
+#include "io/case.h"
+#include "models/coupled.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "ode/solver.h"
 #include "support/check.h"
 #include "support/paper_case.h"
 

@@ -18,9 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 #include "support/paper_case.h"
 

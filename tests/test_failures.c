@@ -22,11 +22,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "bpsim/case.h"
-#include "bpsim/flexmodes.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/solver.h"
+#include "io/case.h"
+#include "modes/flexmodes.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "ode/solver.h"
 #include "support/check.h"
 
 static const char base_ini[] =

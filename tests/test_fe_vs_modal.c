@@ -31,10 +31,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "bpsim/case.h"
-#include "bpsim/flexmodes.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "io/case.h"
+#include "modes/flexmodes.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 #include "support/fe_beam.h"
 #include "support/paper_case.h"

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "bpsim/flexmodes.h"
+#include "modes/flexmodes.h"
 #include "support/check.h"
 
 /* Cantilever roots of 1 + cos k cosh k = 0 (Blevins, Formulas for Natural Frequency and

@@ -16,8 +16,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "bpsim/flexmodes.h"
-#include "bpsim/gravmodes.h"
+#include "modes/flexmodes.h"
+#include "modes/gravmodes.h"
 #include "support/check.h"
 #include "support/quad.h"
 

@@ -31,10 +31,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "bpsim/dde.h"
-#include "bpsim/history.h"
-#include "bpsim/jacpattern.h"
-#include "bpsim/solver.h"
+#include "ode/dde.h"
+#include "ode/history.h"
+#include "ode/jacpattern.h"
+#include "ode/solver.h"
 #include "support/check.h"
 
 static double now_s(void)

@@ -14,11 +14,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "bpsim/base.h"
-#include "bpsim/case.h"
-#include "bpsim/exact.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "excite/base.h"
+#include "io/case.h"
+#include "exact/exact.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 #include "support/paper_case.h"
 

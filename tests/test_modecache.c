@@ -19,12 +19,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/case.h"
-#include "bpsim/modecache.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/solver.h"
-#include "bpsim/sweep.h"
+#include "io/case.h"
+#include "modes/modecache.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "ode/solver.h"
+#include "batch/sweep.h"
 #include "support/check.h"
 
 static int load(const char *path, int n_set, const char *const *set, bp_case *c)

@@ -22,11 +22,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "bpsim/base.h"
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/motion.h"
-#include "bpsim/run.h"
+#include "excite/base.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "excite/motion.h"
+#include "run/run.h"
 #include "support/check.h"
 #include "support/paper_case.h"
 

@@ -27,7 +27,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bpsim/table.h"
+#include "io/table.h"
 #include "support/check.h"
 
 static char root[512];

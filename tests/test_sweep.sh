@@ -34,7 +34,7 @@ col() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == name
 rows() { echo $(($(wc -l < "$1") - 1)); }
 
 if ! "$BPSIM" sweep --help >/dev/null 2>&1; then
-  echo "test_sweep: $BPSIM has no sweep subcommand (src/main.c must list the subcommands of src/cli/)"
+  echo "test_sweep: $BPSIM has no sweep subcommand (src/cli/main.c must list the subcommands of src/cli/)"
   exit 1
 fi
 

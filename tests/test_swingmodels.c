@@ -28,10 +28,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/cablemodes.h"
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "modes/cablemodes.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "run/run.h"
 #include "support/check.h"
 #include "support/fe_bar.h"
 #include "support/paper_case.h"

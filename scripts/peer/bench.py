@@ -588,7 +588,7 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
     band = f"dense/KLU within 5 % between {lo} and {up} states, crossover fitted at " + \
         ", ".join(f"{f:.1f}" for f in fits) + " states (cable, linear)"
     w(f"| `linear_solver = auto` picks by a measured crossover | BP_AUTO_DENSE_MAX = {args.dense_max} "
-      f"in include/bpsim/solver.h; {band} | {'PASS' if ok else 'MISS: set ' + str(rec)} |")
+      f"in src/ode/solver.h; {band} | {'PASS' if ok else 'MISS: set ' + str(rec)} |")
     if s6 and "exact" in s6:
         ex = s6["exact"]
         w(f"| exact sweep >= 1000 points/s with -j 2 ({ex['points']} points) | "
@@ -818,7 +818,7 @@ def main():
     args = ap.parse_args()
     args.reps = max(3, args.reps) if not args.quick else max(1, args.reps)
     if args.dense_max is None:
-        with open("include/bpsim/solver.h") as f:
+        with open("src/ode/solver.h") as f:
             m = re.search(r"#define\s+BP_AUTO_DENSE_MAX\s+(\d+)", f.read())
             args.dense_max = int(m.group(1)) if m else -1
     t_fig8 = float(os.environ.get("BENCH_FIG8_T_END", "5"))

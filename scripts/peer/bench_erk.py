@@ -151,7 +151,7 @@ def report(s3, s2, s7, fmt_t, fmt_e, fmt_x):
         w("### The erk/bdf crossover and the auto choice (linear model, `cases/paper.ini`)\n")
         w("Both methods timed (best of the interleaved repetitions) at the case's settings "
           "with the changes listed; `auto` is the method the rule of "
-          "`bp_method_estimate_run` (src/methodpick.c) picked for the same case.  `agrees`: "
+          "`bp_method_estimate_run` (src/ode/methodpick.c) picked for the same case.  `agrees`: "
           "auto picked the faster one, or the two are within 15 %.\n")
         w("| case | highest w (rad/s) | w T (rad) | bdf | steps | erk | steps | erk/bdf | auto | agrees |")
         w("|---|---|---|---|---|---|---|---|---|---|")

@@ -1,5 +1,5 @@
 """coupled_fig8.py - SciPy solve_ivp peer of bpsim's fully coupled model with the spring cable
-(cable.model = spring, no beam extension; docs/coupled-model.md Eqs. 1-4, 9, 10, src/coupled.c)
+(cable.model = spring, no beam extension; docs/coupled-model.md Eqs. 1-4, 9, 10, src/models/coupled.c)
 on the Fig. 8 case (cases/coupling-fig8.ini --set model.type=coupled), with bpsim's modal data
 (the run's summary.json: lone-cantilever omega_j, N_jj, N_bj; shapes.csv of
 `bpsim modes CASE --set pendulum.enabled=false -o DIR`: psi_j(lb)):

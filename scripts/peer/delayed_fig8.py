@@ -1,5 +1,5 @@
 """delayed_fig8.py - SciPy peer of bpsim's delayed model (paper Eqs. 30-32, Fig. 8 case
-cases/coupling-fig8.ini), the same equations as src/delayed.c with the same modal data
+cases/coupling-fig8.ini), the same equations as src/models/delayed.c with the same modal data
 (exported by bpsim: the run's summary.json, shapes.csv of `bpsim modes`, cable_modes.csv of
 `bpsim modes --cable`):
 
@@ -15,7 +15,7 @@ solver's own dense output.  The integration runs step by step on the OdeSolver c
 solve_ivp uses for the method (DOP853, LSODA, BDF, Radau) with max_step = Dt, so every
 stage time t_n + c h reads the state at t_n + c h - Dt <= t_n, inside an accepted step whose
 dense-output polynomial is kept; dQ(t - Dt) is evaluated from that polynomial (the state at
-t - Dt, then dTc(0) theta).  Like bpsim (src/dde.c) the solver is restarted on the breaking
+t - Dt, then dTc(0) theta).  Like bpsim (src/ode/dde.c) the solver is restarted on the breaking
 points k Dt, k = 1..5, where the derivative jumps of t = 0 propagate.  Outputs on the
 output.dt_s grid from the dense output.  Implicit methods get bpsim's Jacobian (block
 diagonals + dFc/dv in the cable rows; with Dt = 0 also dP/dy in the flexural rows).

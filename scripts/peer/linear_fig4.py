@@ -1,6 +1,6 @@
 """linear_fig4.py - SciPy solve_ivp peer of bpsim's linear model (paper Fig. 4, cases/paper.ini).
 
-The same displacement-form modal equations bpsim integrates (src/linear.c, src/modalblock.c),
+The same displacement-form modal equations bpsim integrates (src/models/linear.c, src/ode/modalblock.c),
 with the same modal data (exported by bpsim: summary.json + shapes.csv):
 
     b_j'' + 2 zeta w_j b_j' + w_j^2 b_j = N~_j (w_j^2 f + 2 zeta w_j f'),

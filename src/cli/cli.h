@@ -1,4 +1,4 @@
-/* cli.h - the command layer of bpsim (private to src/cli/ and src/main.c; docs/cli.md).
+/* cli.h - the command layer of bpsim (private to src/cli/ and src/cli/main.c; docs/cli.md).
  *
  * Every subcommand is one file in src/cli/ that exports one `const cli_command`
  * descriptor: its name, its synopsis, its option table and its function.  main.c keeps
@@ -20,7 +20,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "bpsim/case.h"
+#include "io/case.h"
 
 /* The exit statuses of bpsim (docs/cli.md, "Exit status"). */
 enum {

@@ -13,10 +13,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/table.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "io/table.h"
 #include "cli/cli.h"
 
 #define MAX_VARIANTS 16

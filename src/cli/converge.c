@@ -8,7 +8,7 @@
  * modes.  Every run is the case file plus the user's --set plus the study's own
  * overrides (solver.method, solver.linear_solver, solver.rtol, the modes key), exactly as
  * `bpsim run --set` would do.  Errors are taken on the output grid (output.dt_s). */
-#include "bpsim/converge.h"
+#include "batch/converge.h"
 
 #include <errno.h>
 #include <math.h>
@@ -19,10 +19,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/scriptpath.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "io/scriptpath.h"
 #include "cli/cli.h"
 
 #define MAX_LADDER 64

@@ -1,5 +1,5 @@
 /* keys.c - `bpsim keys`: every case-file key with its unit, default and allowed range,
- * from the key table of src/case.c (--markdown: the table of docs/keys.md / README). */
+ * from the key table of src/io/case.c (--markdown: the table of docs/keys.md / README). */
 #include <stdio.h>
 
 #include "cli/cli.h"

@@ -1,6 +1,6 @@
 /* man.c - the manual page bpsim(1), `bpsim help --man`: generated from the same tables
  * as `bpsim help CMD` (each subcommand's descriptor and option table) and `bpsim keys`
- * (the key table of src/case.c).  Each subcommand's section and the key list are that
+ * (the key table of src/io/case.c).  Each subcommand's section and the key list are that
  * text verbatim in no-fill blocks, escaped for roff, so that tests/test_man.sh can check
  * them equal to the command line's own output. */
 #include <stdio.h>

@@ -2,7 +2,7 @@
  * OUT/sweep.csv in point order (docs/batch.md, docs/cli.md). */
 #include <stdio.h>
 
-#include "bpsim/sweep.h"
+#include "batch/sweep.h"
 #include "cli/cli.h"
 
 typedef struct {

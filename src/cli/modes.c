@@ -8,11 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/axialmodes.h"
-#include "bpsim/cablemodes.h"
-#include "bpsim/flexmodes.h"
-#include "bpsim/modetable.h"
-#include "bpsim/table.h"
+#include "modes/axialmodes.h"
+#include "modes/cablemodes.h"
+#include "modes/flexmodes.h"
+#include "modes/modetable.h"
+#include "io/table.h"
 #include "cli/cli.h"
 
 typedef struct {

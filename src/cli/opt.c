@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/safefs.h"
+#include "io/safefs.h"
 #include "cli/cli.h"
 
 static void *field(void *args, size_t off) { return (char *)args + off; }

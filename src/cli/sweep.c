@@ -1,7 +1,7 @@
 /* sweep.c - `bpsim sweep` (docs/batch.md, docs/cli.md): the plan / shard / point /
  * resume logic around the store, the choice between the fork pool and the MPI farm, the
  * final assembly of sweep.csv, the summary line and the exit status. */
-#include "bpsim/sweep.h"
+#include "batch/sweep.h"
 
 #include <errno.h>
 #include <stdio.h>

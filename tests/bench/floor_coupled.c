@@ -28,7 +28,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <time.h>
 
-#include "bpsim/flexmodes.h"
+#include "modes/flexmodes.h"
 
 typedef struct {
     int nf, n, klu, nnz, *colptr, *rowind;

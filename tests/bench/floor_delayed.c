@@ -1,7 +1,7 @@
 /* floor_delayed.c - the floor of bpsim's delayed model for `make bench`: a minimal CVODE
  * driver of the paper's delayed cable coupling (Eqs. 30-32) on the Fig. 8 case
  * (cases/coupling-fig8.ini: 10 flexural + 25 cable modes, a_b = 10 cm, Dt = 1 ms), the
- * equations of src/delayed.c hard-coded (model.delayed_angle = theta, no axial block):
+ * equations of src/models/delayed.c hard-coded (model.delayed_angle = theta, no axial block):
  *
  *   a_j = b_j - N~_j f,  theta = sum_j a_j (Y_j - psi_j(lb))/lc,  rate = theta',
  *   Fc = mp lc rate^2,  dTc(0) = EcAc sum_k (c_k - N~_ck Fc) k_k + Fc,  dQ = dTc(0) theta,
@@ -9,7 +9,7 @@
  *   P(t) = dQ(t - Dt) (dQ = 0 before t = 0), or P = dQ(t) when Dt = 0.
  *
  * No bpsim machinery (libbpsim only computes the modes).  The delay, as minimal as it gets
- * with the same strategy as src/dde.c: CV_ONE_STEP, every accepted step's (t, dQ, dQ')
+ * with the same strategy as src/ode/dde.c: CV_ONE_STEP, every accepted step's (t, dQ, dQ')
  * stored (dQ' from CVodeGetDky(t, 1)), cubic Hermite between them, the step capped at Dt,
  * stops and re-inits on the breaking points k Dt (k = 1..5), outputs by CVodeGetDky.
  * With Dt = 0 it is a plain ODE run (CV_NORMAL to each output, as bpsim).  BDF + Newton with
@@ -36,8 +36,8 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 #include <time.h>
 
-#include "bpsim/cablemodes.h"
-#include "bpsim/flexmodes.h"
+#include "modes/cablemodes.h"
+#include "modes/flexmodes.h"
 
 typedef struct {
     int nf, nc, n;

@@ -35,8 +35,8 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include <time.h>
 
-#include "bpsim/cablemodes.h"
-#include "bpsim/flexmodes.h"
+#include "modes/cablemodes.h"
+#include "modes/flexmodes.h"
 
 typedef struct {
     int cable, n;

@@ -1,6 +1,6 @@
 /* ls_crossover.c - make bench: where the dense linear solver beats KLU, as a function of
  * the size n and the density of the Jacobian (docs/bench.md; the table next to
- * BP_AUTO_DENSE_MAX in include/bpsim/solver.h).  Each point integrates a synthetic linear stiff ODE y' = J y with
+ * BP_AUTO_DENSE_MAX in src/ode/solver.h).  Each point integrates a synthetic linear stiff ODE y' = J y with
  * bp_solver (BDF, rtol 1e-6) twice, dense and KLU, and reports the best of R wall times.
  *
  * Two families of Jacobian pattern:
@@ -24,8 +24,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "bpsim/jacpattern.h"
-#include "bpsim/solver.h"
+#include "ode/jacpattern.h"
+#include "ode/solver.h"
 
 static double now_s(void)
 {

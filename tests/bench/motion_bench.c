@@ -13,9 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bpsim/case.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
+#include "io/case.h"
+#include "models/model.h"
+#include "run/run.h"
 
 static int load(const char *path, int sine, int exact, bp_case *c)
 {

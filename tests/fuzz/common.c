@@ -26,11 +26,11 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include "bpsim/case.h"
-#include "bpsim/flexmodes.h"
-#include "bpsim/model.h"
-#include "bpsim/run.h"
-#include "bpsim/table.h"
+#include "io/case.h"
+#include "modes/flexmodes.h"
+#include "models/model.h"
+#include "run/run.h"
+#include "io/table.h"
 
 /* every helper is static (one translation unit) and not every target uses all of them */
 #define BP_FUZZ_FN static __attribute__((unused))

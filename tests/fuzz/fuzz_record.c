@@ -11,8 +11,8 @@
  * = 0.  Work is linear in the input (the readers are single-pass). */
 #include "common.c"
 
-#include "bpsim/motion.h"
-#include "bpsim/record.h"
+#include "excite/motion.h"
+#include "excite/record.h"
 
 static void check_motion(const bp_record *r, int quantity)
 {

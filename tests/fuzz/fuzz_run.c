@@ -24,7 +24,7 @@
  * output time, writes its files, and - for solver.method = exact - agrees with BDF at
  * rtol 1e-11 to 1e-5 of the peak tip displacement. */
 #include "common.c"
-#include "bpsim/solver.h"
+#include "ode/solver.h"
 
 #include <dirent.h>
 #include <sys/stat.h>

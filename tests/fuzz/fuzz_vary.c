@@ -8,7 +8,7 @@
  * positive; a list must keep every non-empty item. */
 #include "common.c"
 
-#include "bpsim/sweep.h"
+#include "batch/sweep.h"
 
 static int bp_fuzz_vary_one(const uint8_t *data, size_t size)
 {

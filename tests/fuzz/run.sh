@@ -22,7 +22,7 @@
 #              or samples finite and strictly increasing, the motion finite
 #
 # Each target is compiled with clang -fsanitize=fuzzer,address,undefined against the
-# project sources (src/*.c except main.c, compiled here with the Makefile's -I flags and
+# project sources (src/LAYER/*.c except src/cli, compiled here with the Makefile's -I flags and
 # libraries).  The script fails if any target crashes, leaks, times out, runs out of
 # memory, or finds an invariant violated (a non-finite number in a successful run's
 # outputs, an unclean error: see common.c).  Crash inputs land in
@@ -46,7 +46,7 @@ command -v "$CC" >/dev/null 2>&1 || { echo "fuzz: $CC not found (apt-get install
 
 # The Makefile's preprocessor flags and libraries (asked from make itself, so the two
 # cannot drift apart; the defaults are used only when make cannot answer).
-cppflags="-Iinclude -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
+cppflags="-Iinclude -Isrc -I/usr/include/suitesparse -D_DEFAULT_SOURCE"
 ldlibs="-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunmatrixdense \
 -lsundials_sunlinsoldense -lsundials_sunmatrixsparse -lsundials_sunlinsolklu -lklu \
 -lsundials_sunnonlinsolnewton -lsundials_sunnonlinsolfixedpoint -llapacke -lopenblas \
@@ -66,13 +66,13 @@ if [ "$(cat "$B/flags" 2>/dev/null)" != "$CC $cppflags $cflags" ]; then
 fi
 
 # -- build ---------------------------------------------------------------------------
-echo "fuzz: compiling src/*.c (except main.c) with $CC $san"
+echo "fuzz: compiling src/*/*.c (except src/cli) with $CC $san"
 objs=""
-for s in src/*.c; do
-  [ "$s" = src/main.c ] && continue
-  o="$B/obj/$(basename "$s" .c).o"
+for s in src/*/*.c; do
+  case $s in src/cli/*) continue;; esac
+  o="$B/obj/$(basename "$(dirname "$s")")_$(basename "$s" .c).o"
   objs="$objs $o"
-  if [ ! -e "$o" ] || [ "$s" -nt "$o" ] || [ -n "$(find include -newer "$o" -name '*.h' 2>/dev/null | head -1)" ]; then
+  if [ ! -e "$o" ] || [ "$s" -nt "$o" ] || [ -n "$(find include src -newer "$o" -name '*.h' 2>/dev/null | head -1)" ]; then
     # shellcheck disable=SC2086
     $CC $cppflags $cflags -fsanitize=fuzzer-no-link -c "$s" -o "$o" || { echo "fuzz: cannot compile $s" >&2; exit 2; }
   fi
@@ -81,7 +81,7 @@ done
 # dictionaries from the key table itself (bp_case_print_keys), so they follow new keys
 cat > "$B/keys.c" <<'EOF'
 #include <stdio.h>
-#include "bpsim/case.h"
+#include "io/case.h"
 int main(void) { bp_case_print_keys(stdout, 1); return 0; }
 EOF
 # shellcheck disable=SC2086

@@ -4,7 +4,7 @@
 #ifndef BPSIM_TESTS_PAPER_CASE_H
 #define BPSIM_TESTS_PAPER_CASE_H
 
-#include "bpsim/case.h"
+#include "io/case.h"
 
 /* bp_case_defaults, then model.type = type and the paper's parameters:
  *   beam     EI 57.4 N m^2, lb 5 m, mb 0.7 kg/m

@@ -1,0 +1,429 @@
+/* sweep_pool.c - running sweep points on forked workers (sweep.h).
+ *
+ * The parent forks `jobs` workers once.  Each worker reads point indices from its own
+ * task pipe, computes the point, stores its row file itself (sweep_store.c) and reports
+ * {point, ok} on the one result pipe shared by all workers (messages shorter than
+ * PIPE_BUF, so writes never interleave).  The parent keeps two points queued per worker,
+ * so workers never wait for it.  A worker that dies while computing a point (a crash in
+ * a model, the OOM killer) gets that point stored as failed by the parent, and is
+ * replaced; a point queued behind it is handed out again.  SIGINT / SIGTERM / SIGHUP set
+ * bp_sweep_stop_signal: the parent stops dispatching, terminates the workers and returns
+ * 128 + signal; every finished point is already stored, so --resume loses nothing. */
+#include "run/blasthreads.h"
+#include "batch/sweep.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+#define QUEUE_DEPTH 2
+
+volatile sig_atomic_t bp_sweep_stop_signal = 0;
+
+double bp_sweep_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+long *bp_sweep_todo(const bp_sweep_plan *p, const bp_sweep_opts *o, long *n,
+                    bp_sweep_stats *st)
+{
+    long *todo = malloc((size_t)(p->n_points > 0 ? p->n_points : 1) * sizeof(long));
+    *n = 0;
+    if (!todo) return NULL;
+    char *line = malloc(BP_SWEEP_LINE_MAX), *prow = malloc(BP_SWEEP_LINE_MAX);
+    if (!line || !prow) { free(todo); free(line); free(prow); return NULL; }
+    int pfd = bp_sweep_store_points(o->dir), ncols = bp_sweep_ncols(p);
+    long n_bad = 0;
+    for (long i = 0; i < p->n_points; ++i) {
+        if (!bp_sweep_selected(p, o, i)) continue;
+        st->selected++;
+        int ok = 0;
+        char why[300];
+        int g = bp_sweep_store_get_at(pfd, p->fingerprint, i, &ok, line, BP_SWEEP_LINE_MAX,
+                                      why, sizeof why);
+        if (g == 1 && (bp_sweep_plan_row(p, i, prow, BP_SWEEP_LINE_MAX) ||
+                       bp_sweep_row_check(line, ncols, prow, ok, why, sizeof why)))
+            g = -1;
+        if (g < 0 && ++n_bad <= 10)
+            fprintf(stderr, "bpsim sweep: point %ld: the stored %s/points/p%08ld.csv %s: "
+                    "computing it again\n", i, o->dir, i, why);
+        if (g == 1) {
+            st->stored_before++;
+            if (o->resume && (ok || !o->retry_failed)) {
+                st->skipped++;
+                if (!ok) st->skipped_failed++;
+                continue;
+            }
+        }
+        todo[(*n)++] = i;
+    }
+    if (n_bad > 10)
+        fprintf(stderr, "bpsim sweep: %ld damaged point files in all: computing them again\n",
+                n_bad);
+    if (pfd >= 0) close(pfd);
+    free(line);
+    free(prow);
+    return todo;
+}
+
+/* --- progress ------------------------------------------------------------------- */
+
+void bp_sweep_progress_start(bp_sweep_progress *pr, long total, long skipped,
+                             long skipped_failed, long todo, int tty)
+{
+    memset(pr, 0, sizeof *pr);
+    pr->total = total;
+    pr->done = skipped;
+    pr->failed = skipped_failed;
+    pr->todo = todo;
+    pr->tty = tty;
+    pr->t0_s = bp_sweep_now_s();
+    pr->last_s = -1e9;
+}
+
+void bp_sweep_progress_point(bp_sweep_progress *pr, int ok)
+{
+    pr->done++;
+    pr->ran++;
+    if (!ok) pr->failed++;
+    bp_sweep_progress_draw(pr, 0);
+}
+
+static void clock_text(double s, char *buf, size_t len)
+{
+    long t = (long)(s + 0.5);
+    if (t >= 3600) snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+}
+
+void bp_sweep_progress_draw(bp_sweep_progress *pr, int final)
+{
+    if (!pr->tty) return;
+    double now = bp_sweep_now_s();
+    if (!final && now - pr->last_s < 0.2) return;
+    pr->last_s = now;
+    enum { W = 28 };
+    char bar[W + 1];
+    long filled = pr->total ? (long)((double)W * pr->done / pr->total) : W;
+    for (int i = 0; i < W; ++i) bar[i] = i < filled ? '#' : '-';
+    bar[W] = 0;
+    char el[32], eta[32] = "--:--";
+    double elapsed = now - pr->t0_s;
+    clock_text(elapsed, el, sizeof el);
+    if (pr->ran > 0) clock_text(elapsed / pr->ran * (double)(pr->todo - pr->ran), eta, sizeof eta);
+    fprintf(stderr, "\r[%s] %ld/%ld points, %ld failed, %s elapsed, ETA %s  ", bar, pr->done,
+            pr->total, pr->failed, el, eta);
+    if (final) fputc('\n', stderr);
+    fflush(stderr);
+}
+
+/* --- workers -------------------------------------------------------------------- */
+
+typedef struct {
+    long point;
+    int ok;        /* 1 ok, 0 failed                          */
+    int io;        /* 1: the row could not be stored           */
+} result_msg;
+
+typedef struct {
+    pid_t pid;
+    int task_fd;                 /* write end; -1 when closed */
+    long queue[QUEUE_DEPTH];     /* points handed out, oldest first */
+    int queued;
+} worker;
+
+static int write_all(int fd, const void *buf, size_t n)
+{
+    const char *s = buf;
+    while (n) {
+        ssize_t w = write(fd, s, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) return -1;
+        s += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+void bp_sweep_worker_memory(void)
+{
+#ifdef __GLIBC__
+    /* every point allocates and frees the same large history tables: keep the memory
+     * (no heap trimming, no mmap per table) instead of faulting it in again per point;
+     * this cut the kernel time of exact-path points ~6x (docs/batch.md, throughput) */
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
+}
+
+static void worker_main(const bp_sweep_plan *p, const bp_sweep_opts *o, int task_fd,
+                        int res_fd, pid_t parent)
+{
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
+    signal(SIGPIPE, SIG_DFL);
+#ifdef __linux__
+    prctl(PR_SET_PDEATHSIG, SIGTERM);   /* no orphan keeps computing if the parent dies */
+#endif
+    if (getppid() != parent) _exit(0);
+    bp_sweep_worker_memory();
+    bp_blas_single_thread();            /* small dense LAPACK calls: no BLAS threads */
+    bp_sweep_cache *k = bp_sweep_cache_new();
+    char *line = malloc(BP_SWEEP_LINE_MAX);
+    char err[1024];
+    if (!k || !line) _exit(70);
+    for (;;) {
+        long i;
+        ssize_t r = read(task_fd, &i, sizeof i);
+        if (r < 0 && errno == EINTR) continue;
+        if (r != (ssize_t)sizeof i || i < 0) break;
+        int ok = bp_sweep_run_point(p, i, k, o->keep_histories ? o->dir : NULL, line,
+                                    BP_SWEEP_LINE_MAX);
+        if (ok < 0) {
+            ok = 0;
+            bp_sweep_failed_row(p, i, "internal: the result row is longer than "
+                                "BP_SWEEP_LINE_MAX (shorten the --vary values)", line,
+                                BP_SWEEP_LINE_MAX);
+        }
+        result_msg m = {i, ok, 0};
+        if (bp_sweep_store_put(o->dir, p->fingerprint, i, ok, line, o->do_fsync, err, sizeof err)) {
+            fprintf(stderr, "bpsim: %s\n", err);
+            m.io = 1;
+        }
+        if (write_all(res_fd, &m, sizeof m)) break;
+    }
+    free(line);
+    bp_sweep_cache_free(k);
+    _exit(0);
+}
+
+static int spawn(worker *w, int slot, worker *all, int n_all, int res_pipe[2],
+                 const bp_sweep_plan *p, const bp_sweep_opts *o)
+{
+    int tp[2];
+    if (pipe(tp)) return -1;
+    fflush(stdout);
+    fflush(stderr);
+    pid_t parent = getpid();
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(tp[0]);
+        close(tp[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        close(tp[1]);
+        close(res_pipe[0]);
+        for (int j = 0; j < n_all; ++j)
+            if (j != slot && all[j].task_fd >= 0) close(all[j].task_fd);
+        worker_main(p, o, tp[0], res_pipe[1], parent);
+    }
+    close(tp[0]);
+    fcntl(tp[1], F_SETFD, FD_CLOEXEC);
+    w->pid = pid;
+    w->task_fd = tp[1];
+    w->queued = 0;
+    return 0;
+}
+
+static void on_stop(int sig) { bp_sweep_stop_signal = sig; }
+
+/* Remove point `i` from the front of worker w's queue. */
+static void pop_front(worker *w)
+{
+    for (int q = 1; q < w->queued; ++q) w->queue[q - 1] = w->queue[q];
+    if (w->queued) w->queued--;
+}
+
+int bp_sweep_run_pool(const bp_sweep_plan *p, const bp_sweep_opts *o, const long *todo,
+                      long n_todo, bp_sweep_stats *st, char *err, size_t errlen)
+{
+    double t0 = bp_sweep_now_s();
+    bp_sweep_progress pr;
+    bp_sweep_progress_start(&pr, st->selected, st->skipped, st->skipped_failed, n_todo,
+                            o->progress);
+    if (n_todo == 0) {
+        st->wall_s = 0.0;
+        return 0;
+    }
+    int nw = o->jobs < 1 ? 1 : o->jobs;
+    if (nw > n_todo) nw = (int)n_todo;
+    worker *w = calloc((size_t)nw, sizeof *w);
+    long *requeue = malloc((size_t)nw * QUEUE_DEPTH * sizeof(long));
+    if (!w || !requeue) {
+        free(w);
+        free(requeue);
+        snprintf(err, errlen, "out of memory");
+        return 4;
+    }
+    for (int j = 0; j < nw; ++j) w[j].task_fd = -1;
+    int n_requeue = 0;
+    struct sigaction sa, old_int, old_term, old_hup, old_pipe;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;        /* no SA_RESTART: poll() returns EINTR at once */
+    sigemptyset(&sa.sa_mask);
+    bp_sweep_stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGHUP, &sa, &old_hup);
+    struct sigaction ign;
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;       /* a dead worker's task pipe gives EPIPE, not death */
+    sigaction(SIGPIPE, &ign, &old_pipe);
+
+    int rc = 0, res_pipe[2] = {-1, -1};
+    if (pipe(res_pipe)) {
+        snprintf(err, errlen, "cannot create a pipe: %s", strerror(errno));
+        rc = 4;
+        goto restore;
+    }
+    fcntl(res_pipe[0], F_SETFL, O_NONBLOCK);
+    fcntl(res_pipe[0], F_SETFD, FD_CLOEXEC);
+    for (int j = 0; j < nw; ++j)
+        if (spawn(&w[j], j, w, nw, res_pipe, p, o)) {
+            snprintf(err, errlen, "cannot start worker %d: %s (lower -j)", j + 1, strerror(errno));
+            rc = 4;
+            break;
+        }
+    long next = 0, finished = 0;
+    int io_error = 0;
+    char *line = malloc(BP_SWEEP_LINE_MAX);
+    if (!line) { rc = 4; snprintf(err, errlen, "out of memory"); }
+    while (!rc && finished < n_todo && !bp_sweep_stop_signal && !io_error) {
+        /* hand out points: requeued ones first */
+        for (int j = 0; j < nw; ++j) {
+            while (w[j].task_fd >= 0 && w[j].queued < QUEUE_DEPTH && (n_requeue || next < n_todo)) {
+                long i = n_requeue ? requeue[n_requeue - 1] : todo[next];
+                if (write_all(w[j].task_fd, &i, sizeof i)) break;   /* dead: reaped below */
+                if (n_requeue) n_requeue--; else next++;
+                w[j].queue[w[j].queued++] = i;
+            }
+        }
+        struct pollfd pfd = {res_pipe[0], POLLIN, 0};
+        poll(&pfd, 1, 200);
+        /* results, then dead workers, then results again (a worker may report and exit) */
+        for (int pass = 0; pass < 2; ++pass) {
+            result_msg m;
+            ssize_t r;
+            while ((r = read(res_pipe[0], &m, sizeof m)) == (ssize_t)sizeof m) {
+                for (int j = 0; j < nw; ++j)
+                    if (w[j].queued && w[j].queue[0] == m.point) { pop_front(&w[j]); break; }
+                finished++;
+                m.ok ? st->ok++ : st->failed++;
+                st->run++;
+                if (m.io) io_error = 1;
+                bp_sweep_progress_point(&pr, m.ok);
+            }
+            if (pass) break;
+            int status;
+            pid_t pid;
+            while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+                int j = 0;
+                while (j < nw && w[j].pid != pid) ++j;
+                if (j == nw) continue;
+                w[j].pid = 0;
+                if (w[j].task_fd >= 0) close(w[j].task_fd);
+                w[j].task_fd = -1;
+                /* drain first: it may have reported its last point before dying */
+                while ((r = read(res_pipe[0], &m, sizeof m)) == (ssize_t)sizeof m) {
+                    for (int q = 0; q < nw; ++q)
+                        if (w[q].queued && w[q].queue[0] == m.point) { pop_front(&w[q]); break; }
+                    finished++;
+                    m.ok ? st->ok++ : st->failed++;
+                    st->run++;
+                    if (m.io) io_error = 1;
+                    bp_sweep_progress_point(&pr, m.ok);
+                }
+                int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+                if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
+                    /* killed from outside (Ctrl-C reaches the whole process group) */
+                    if (!bp_sweep_stop_signal) bp_sweep_stop_signal = sig;
+                    continue;
+                }
+                if (w[j].queued) {
+                    char why[256];
+                    if (sig)
+                        snprintf(why, sizeof why, "crashed: the worker computing this point "
+                                 "died of signal %d (%s)", sig, strsignal(sig));
+                    else
+                        snprintf(why, sizeof why, "crashed: the worker computing this point "
+                                 "exited with status %d",
+                                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+                    long bad = w[j].queue[0];
+                    bp_sweep_failed_row(p, bad, why, line, BP_SWEEP_LINE_MAX);
+                    if (bp_sweep_store_put(o->dir, p->fingerprint, bad, 0, line, o->do_fsync,
+                                           err, errlen))
+                        io_error = 1;
+                    finished++;
+                    st->failed++;
+                    st->run++;
+                    bp_sweep_progress_point(&pr, 0);
+                    for (int q = 1; q < w[j].queued; ++q) requeue[n_requeue++] = w[j].queue[q];
+                    w[j].queued = 0;
+                }
+                if ((n_requeue || next < n_todo) && !bp_sweep_stop_signal &&
+                    spawn(&w[j], j, w, nw, res_pipe, p, o)) {
+                    snprintf(err, errlen, "cannot restart a worker: %s", strerror(errno));
+                    rc = 4;
+                }
+            }
+        }
+    }
+    free(line);
+    if (io_error && !rc) {
+        if (!err[0]) snprintf(err, errlen, "a point's row could not be stored (disk full?)");
+        rc = 4;
+    }
+    /* stop: EOF on every task pipe ends idle workers; a signal terminates busy ones */
+    for (int j = 0; j < nw; ++j) {
+        if (w[j].task_fd >= 0) close(w[j].task_fd);
+        w[j].task_fd = -1;
+        if (w[j].pid > 0 && (bp_sweep_stop_signal || rc)) kill(w[j].pid, SIGTERM);
+    }
+    for (int j = 0; j < nw; ++j)
+        if (w[j].pid > 0) {
+            int status;
+            while (waitpid(w[j].pid, &status, 0) < 0 && errno == EINTR) {}
+        }
+    {   /* results that arrived while stopping are stored: count them */
+        result_msg m;
+        while (read(res_pipe[0], &m, sizeof m) == (ssize_t)sizeof m) {
+            m.ok ? st->ok++ : st->failed++;
+            st->run++;
+            bp_sweep_progress_point(&pr, m.ok);
+        }
+    }
+    if (bp_sweep_stop_signal && !rc) {
+        st->interrupted = bp_sweep_stop_signal;
+        rc = 128 + bp_sweep_stop_signal;
+    }
+    bp_sweep_progress_draw(&pr, 1);
+restore:
+    if (res_pipe[0] >= 0) close(res_pipe[0]);
+    if (res_pipe[1] >= 0) close(res_pipe[1]);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    sigaction(SIGHUP, &old_hup, NULL);
+    sigaction(SIGPIPE, &old_pipe, NULL);
+    free(w);
+    free(requeue);
+    st->wall_s = bp_sweep_now_s() - t0;
+    return rc;
+}

@@ -1,0 +1,212 @@
+/* methodpick.c - solver.method = auto and the stiffness warning of erk (methodpick.h).
+ * The rule and its measured constants are in bp_method_estimate_run; docs/solvers.md. */
+#include "ode/methodpick.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* y = J x for J in CSC (colptr, rowind, vals) of order n. */
+static void csc_matvec(const bp_jacpattern *p, const double *vals, const double *x, double *y)
+{
+    memset(y, 0, (size_t)p->n * sizeof(double));
+    for (int c = 0; c < p->n; ++c)
+        for (long k = p->colptr[c]; k < p->colptr[c + 1]; ++k)
+            y[p->rowind[k]] += vals[k] * x[c];
+}
+
+static double norm2(const double *x, int n)
+{
+    double s = 0.0;
+    for (int i = 0; i < n; ++i)
+        s += x[i] * x[i];
+    return sqrt(s);
+}
+
+/* Power iteration on J^2: |lambda_max(J^2)| = w_max^2; 200 iterations at most (fewer on a
+ * large Jacobian), done when
+ * the estimate moves by < 1e-6 relative (the top beam modes are well separated, the
+ * cable's (j - 1/2) pi c / lc ladder is not: the estimate then lies between its two
+ * highest frequencies, within 4 % at 25 modes). */
+static double power_j2(const bp_jacpattern *p, const double *vals, double *v, double *w,
+                       double *u)
+{
+    int n = p->n;
+    for (int i = 0; i < n; ++i)
+        v[i] = 1.0 + 0.5 * sin(1.0 + i);
+    /* at most ~4e7 flops on a large Jacobian (20 iterations at the fewest) */
+    int iters = (int)fmax(20.0, fmin(200.0, 1e7 / (p->nnz + 1.0)));
+    double lam = 0.0, nv = norm2(v, n);
+    for (int it = 0; it < iters && nv > 0.0; ++it) {
+        for (int i = 0; i < n; ++i)
+            v[i] /= nv;
+        csc_matvec(p, vals, v, w);
+        csc_matvec(p, vals, w, u);
+        double nu = norm2(u, n), prev = lam;
+        lam = nu;
+        memcpy(v, u, (size_t)n * sizeof(double));
+        nv = nu;
+        if (!isfinite(nu) || (it > 10 && fabs(lam - prev) <= 1e-6 * lam))
+            break;
+    }
+    return sqrt(lam);
+}
+
+int bp_model_omega_max(bp_model *m, double t, const double *y, double *omega_rad_s)
+{
+    const bp_jacpattern *p = m->ode.pattern;
+    if (!m->ode.jac || !p || p->n != m->layout.n || p->n <= 0)
+        return -1;
+    int n = p->n;
+    double *slots = calloc((size_t)(p->nslots > 0 ? p->nslots : 1), sizeof(double));
+    double *vals = calloc((size_t)(p->nnz > 0 ? p->nnz : 1), sizeof(double));
+    double *work = malloc(3 * (size_t)n * sizeof(double));
+    int rc = -1;
+    if (slots && vals && work && m->ode.jac(t, y, slots, m->ode.user) == 0) {
+        bp_jacpattern_to_csc(p, slots, vals);
+        double w = power_j2(p, vals, work, work + n, work + 2 * n);
+        if (isfinite(w)) {
+            *omega_rad_s = w;
+            rc = 0;
+        }
+    }
+    free(slots);
+    free(vals);
+    free(work);
+    return rc;
+}
+
+/* The measured constants of the rule (paper case, 10 flexural modes, w_max = 258.3 rad/s,
+ * 20 s = 5166 rad; make bench, "erk vs bdf: the auto crossover", docs/solvers.md):
+ * accepted steps per radian of the highest frequency at rtol = 1e-4 ... 1e-12, atol 1e-12,
+ * one output per second.  BDF's count levels off from 1e-10 on: on undamped oscillators
+ * its order is held down by stability, not by the tolerance. */
+static const double RTOL_LOG10[5] = {-4, -6, -8, -10, -12};
+static const double BDF_STEPS_PER_RAD[5] = {1.82, 3.61, 6.90, 7.57, 7.50};
+static const double ERK_STEPS_PER_RAD[3][5] = {
+    {1.82, 7.13, 15.2, 18.9, 18.8},      /* order 4 */
+    {2.83, 4.87, 6.54, 8.34, 8.30},      /* order 6 */
+    {1.27, 1.51, 2.04, 2.39, 2.37},      /* order 8 */
+};
+/* ERK lands on every output time: about two more steps each (the cut step and its
+ * successor; 10513 -> 14542 steps for 2000 outputs) */
+#define ERK_STEPS_PER_OUTPUT 2.0
+/* Wall time of an ERK step over a BDF step of the same model (13-stage order-8 pair:
+ * 12.6 RHS evaluations and 13-vector combinations, against BDF's ~1.1 evaluations, Newton
+ * iterations and its share of the KLU factorizations): 2.3-3.3 measured on the linear,
+ * cable, delayed and coupled cases of 20-70 states; scaled by the stages for the other
+ * orders. */
+#define ERK8_STEP_COST_OVER_BDF 2.8
+
+/* Linear interpolation in log10(rtol), clamped at the ends of the table. */
+static double per_rad(const double *tab, double rtol)
+{
+    double x = log10(rtol);
+    if (x >= RTOL_LOG10[0])
+        return tab[0];
+    for (int k = 1; k < 5; ++k)
+        if (x >= RTOL_LOG10[k]) {
+            double f = (x - RTOL_LOG10[k - 1]) / (RTOL_LOG10[k] - RTOL_LOG10[k - 1]);
+            return tab[k - 1] + f * (tab[k] - tab[k - 1]);
+        }
+    return tab[4];
+}
+
+typedef struct {
+    double omega, active_s;   /* frequency (rad/s), time it stays above the tolerance (s) */
+} mode_span;
+
+static int by_omega_desc(const void *a, const void *b)
+{
+    double x = ((const mode_span *)a)->omega, y = ((const mode_span *)b)->omega;
+    return (x < y) - (x > y);
+}
+
+/* The radians an integrator must resolve: the integral over the run of the highest
+ * frequency still above the tolerance.  A mode of damping ratio zeta decays below rtol
+ * after ln(1/rtol) / (zeta w) (docs/solvers.md); an undamped one stays all run.  The
+ * states without modal frequencies (the coupled model's mass and chain) count with the
+ * Jacobian's w_max for the whole run. */
+static double active_radians(const bp_case *c, const bp_model *m, double omega_jac, int *ok)
+{
+    double zeta[BP_BLK_COUNT] = {c->damping_ratio, c->cable_damping_ratio,
+                                 c->axial_damping_ratio, 0.0, 0.0};
+    int total = 1;
+    for (int b = 0; b < BP_BLK_COUNT; ++b)
+        if (m->block_omega_rad_s[b])
+            total += bp_modes_in(&m->layout, (bp_block)b);
+    mode_span *sp = malloc((size_t)total * sizeof *sp);
+    *ok = sp != NULL;
+    if (!sp)
+        return 0.0;
+    int k = 0;
+    double T = c->t_end_s, decay = log(1.0 / fmin(c->rtol, 0.5));
+    for (int b = 0; b < BP_BLK_COUNT; ++b)
+        for (int j = 0; m->block_omega_rad_s[b] && j < bp_modes_in(&m->layout, (bp_block)b);
+             ++j) {
+            double w = m->block_omega_rad_s[b][j];
+            sp[k++] = (mode_span){w, zeta[b] > 0 ? fmin(T, decay / (zeta[b] * w)) : T};
+        }
+    if (m->layout.len[BP_BLK_MASS] + m->layout.len[BP_BLK_CHAIN] > 0 || k == 0)
+        sp[k++] = (mode_span){omega_jac, T};
+    qsort(sp, (size_t)k, sizeof *sp, by_omega_desc);
+    double rad = 0.0, covered = 0.0;
+    for (int i = 0; i < k; ++i)
+        if (sp[i].active_s > covered) {
+            rad += sp[i].omega * (sp[i].active_s - covered);
+            covered = sp[i].active_s;
+        }
+    free(sp);
+    return rad;
+}
+
+int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    e->choice = BP_METHOD_BDF;
+    e->run_s = c->t_end_s;
+    int stages = 0, ok = 0;
+    if (bp_solver_erk_stability(c->erk_order, &e->erk_beta, &stages) ||
+        bp_model_omega_max(m, 0.0, m->y0, &e->omega_max_rad_s))
+        return -1;
+    double rad = active_radians(c, m, e->omega_max_rad_s, &ok);
+    if (!ok)
+        return -1;
+    e->active_rad = rad;
+    int row = c->erk_order == 4 ? 0 : c->erk_order == 6 ? 1 : 2;
+    double outputs = c->t_end_s / c->dt_s + c->n_snapshots;
+    double erk_acc = per_rad(ERK_STEPS_PER_RAD[row], c->rtol) * rad;
+    /* every mode, damped or not, must stay inside the stability region all run */
+    double erk_stab = e->omega_max_rad_s * e->run_s / (0.9 * e->erk_beta);
+    /* both are capped at solver.max_step_s and at the smallest delay (dde.c) */
+    double hcap = c->max_step_s > 0 ? c->max_step_s : INFINITY;
+    for (int i = 0; m->delay && i < m->delay->n_delays; ++i)
+        if (m->delay->delays_s[i] > 0)
+            hcap = fmin(hcap, m->delay->delays_s[i]);
+    double capped = isfinite(hcap) ? e->run_s / hcap : 0.0;
+    e->erk_steps = fmax(fmax(erk_acc, erk_stab), capped) + ERK_STEPS_PER_OUTPUT * outputs;
+    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, c->rtol) * rad, capped);
+    /* cost in BDF-step units */
+    e->erk_cost = e->erk_steps * ERK8_STEP_COST_OVER_BDF * stages / 13.0;
+    e->bdf_cost = e->bdf_steps;
+    e->choice = e->erk_cost < e->bdf_cost ? BP_METHOD_ERK : BP_METHOD_BDF;
+    /* stiff: the explicit method is held by its stability limit, not by the accuracy */
+    e->stiff = e->choice == BP_METHOD_BDF && erk_stab > erk_acc;
+    return 0;
+}
+
+void bp_method_warn_stiff(const bp_method_estimate *e)
+{
+    static int warned;
+    if (warned)
+        return;
+    warned = 1;
+    fprintf(stderr, "bpsim: warning: this case is stiff for solver.method = erk: highest "
+            "modal frequency %.4g rad/s x run length %.4g s = %.3g rad; the explicit "
+            "method is stable only for steps below %.3g / %.4g rad/s, so expect about %.3g "
+            "steps (bdf: about %.3g, it resolves only the %.3g rad the damping leaves "
+            "above the tolerance): solver.method = bdf is the method for this case\n",
+            e->omega_max_rad_s, e->run_s, e->omega_max_rad_s * e->run_s, e->erk_beta,
+            e->omega_max_rad_s, e->erk_steps, e->bdf_steps, e->active_rad);
+}

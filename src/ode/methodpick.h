@@ -1,0 +1,37 @@
+/* methodpick.h - solver.method = auto: erk or bdf for one run, from the step count each
+ * would need (the highest frequency, the run length, the tolerance) and the cost of its
+ * steps; the same estimate warns when a case on erk is stiff (docs/solvers.md). */
+#ifndef BPSIM_METHODPICK_H
+#define BPSIM_METHODPICK_H
+
+#include "io/case.h"
+#include "models/model.h"
+
+typedef struct {
+    double omega_max_rad_s;   /* spectral radius of the Jacobian at t = 0 (every state)   */
+    double active_rad;        /* integral over the run of the highest frequency whose
+                                 mode has not decayed below rtol (rad)                   */
+    double run_s;             /* t_end_s                                                  */
+    double erk_beta;          /* imaginary stability limit h w of the erk pair            */
+    double erk_steps;         /* expected steps: max(accuracy, stability)                 */
+    double bdf_steps;         /* expected steps: accuracy on active_rad                   */
+    double erk_cost, bdf_cost;/* expected work, in units of one BDF step                  */
+    bp_method choice;         /* BP_METHOD_ERK or BP_METHOD_BDF                           */
+    int stiff;                /* 1: bdf chosen and erk held by its stability limit rather
+                                 than by the tolerance (erk warns)                       */
+} bp_method_estimate;
+
+/* Highest frequency of the model's linearisation at (t, y): sqrt of the spectral radius of
+ * J^2 by power iteration (the eigenvalues of an undamped oscillator's J are +-i w, those
+ * of J^2 -w^2).  Returns 0 or -1 (no Jacobian, no memory, a failed evaluation). */
+int bp_model_omega_max(bp_model *m, double t, const double *y, double *omega_rad_s);
+
+/* The estimate and the choice for case c on model m (the one rule: methodpick.c).
+ * Returns 0 or -1 (no estimate: then auto takes bdf). */
+int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e);
+
+/* Once per process, on stderr (when e->stiff): the case is stiff for erk, the estimate, and that bdf is the
+ * method for it. */
+void bp_method_warn_stiff(const bp_method_estimate *e);
+
+#endif

@@ -1,0 +1,68 @@
+/* modalblock.c - displacement-form modal oscillator block (modalblock.h). */
+#include "ode/modalblock.h"
+
+void bp_modalblock_init(bp_modalblock *mb, const bp_layout *L, bp_block b,
+                        const double *omega_rad_s, const double *nb_over_njj, double zeta)
+{
+    mb->n = bp_modes_in(L, b);
+    mb->off = L->off[b];
+    mb->omega_rad_s = omega_rad_s;
+    mb->nb_over_njj = nb_over_njj;
+    mb->zeta = zeta;
+    mb->slot0 = -1;
+}
+
+void bp_modalblock_rhs(const bp_modalblock *mb, const double *y, double s, double s_dot,
+                       double *ydot)
+{
+    const double *yb = y + mb->off;
+    double *yd = ydot + mb->off;
+    for (int j = 0; j < mb->n; ++j) {
+        double w = mb->omega_rad_s[j], cz = 2.0 * mb->zeta * w;
+        yd[2 * j] = yb[2 * j + 1];
+        yd[2 * j + 1] = -w * w * yb[2 * j] - cz * yb[2 * j + 1] +
+                        mb->nb_over_njj[j] * (w * w * s + cz * s_dot);
+    }
+}
+
+int bp_modalblock_pattern(bp_modalblock *mb, bp_jacpattern *p)
+{
+    for (int j = 0; j < mb->n; ++j) {
+        int q = mb->off + 2 * j, v = q + 1;
+        int s = bp_jacpattern_add(p, q, v);
+        if (s < 0 || bp_jacpattern_add(p, v, q) < 0 || bp_jacpattern_add(p, v, v) < 0)
+            return -1;
+        if (j == 0)
+            mb->slot0 = s;
+    }
+    return 0;
+}
+
+void bp_modalblock_jac(const bp_modalblock *mb, double *slot_vals)
+{
+    double *sl = slot_vals + mb->slot0;
+    for (int j = 0; j < mb->n; ++j) {
+        double w = mb->omega_rad_s[j];
+        sl[3 * j] = 1.0;                      /* d(q')/dv */
+        sl[3 * j + 1] = -w * w;               /* d(v')/dq */
+        sl[3 * j + 2] = -2.0 * mb->zeta * w;  /* d(v')/dv */
+    }
+}
+
+void bp_modalblock_rel(const bp_modalblock *mb, const double *y, int j, double s, double s_dot,
+                       double *a, double *ad)
+{
+    const double *yb = y + mb->off;
+    *a = yb[2 * j] - mb->nb_over_njj[j] * s;
+    if (ad)
+        *ad = yb[2 * j + 1] - mb->nb_over_njj[j] * s_dot;
+}
+
+double bp_modalblock_sum(const bp_modalblock *mb, const double *y, double s, const double *phi)
+{
+    const double *yb = y + mb->off;
+    double acc = 0.0;
+    for (int j = 0; j < mb->n; ++j)
+        acc += (yb[2 * j] - mb->nb_over_njj[j] * s) * phi[j];
+    return acc;
+}

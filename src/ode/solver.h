@@ -1,0 +1,137 @@
+/* solver.h - the one solver interface every bpsim model runs on: CVODE's BDF (Newton;
+ * dense or KLU with the model's analytic Jacobian) or Adams (fixed point), or ARKODE's
+ * explicit Runge-Kutta ERKStep (order 4, 6 or 8) for the non-stiff runs; each is a step
+ * type behind the same calls (steptype.h, docs/solvers.md), every SUNDIALS call checked,
+ * stop times for breakpoints, statistics accumulated across re-inits. */
+#ifndef BPSIM_SOLVER_H
+#define BPSIM_SOLVER_H
+
+#include <stddef.h>
+
+#include "io/case.h"
+#include "ode/jacpattern.h"
+
+/* dy/dt = rhs(t, y); returns 0, > 0 for a recoverable error, < 0 for a fatal one. */
+typedef int (*bp_rhs_fn)(double t, const double *y, double *ydot, void *user);
+/* Jacobian values, one per slot of the model's bp_jacpattern, at (t, y). */
+typedef int (*bp_jac_fn)(double t, const double *y, double *slot_vals, void *user);
+
+typedef struct {
+    int n;
+    bp_rhs_fn rhs;
+    bp_jac_fn jac;                 /* may be NULL only with Adams                  */
+    const bp_jacpattern *pattern;  /* owned by the model                           */
+    void *user;
+} bp_ode;
+
+typedef struct {
+    bp_method method;              /* BDF, ADAMS or ERK (EXACT and AUTO never reach it) */
+    int erk_order;                 /* ERK: 4, 6 or 8 (solver.erk_order)             */
+    double omega_max_rad_s;        /* ERK: highest frequency of the system; the step is
+                                      kept inside the pair's stability limit on the
+                                      imaginary axis, beta / omega (0: no limit)       */
+    bp_linsolver linear_solver;    /* AUTO picks by size                            */
+    double rtol, atol;
+    long max_steps;
+    double max_step_s;             /* 0: no limit                                   */
+} bp_solver_opts;
+
+typedef struct {
+    long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, nonlin_conv_fails,
+         err_test_fails, reinits;
+    double last_step_s;
+    const char *linear_solver;     /* "dense", "klu" or "none" (Adams, ERK)         */
+} bp_solver_stats;
+
+typedef struct bp_solver bp_solver;
+
+/* States up to this count use the dense solver when linear_solver = auto.  Measured by
+ * make bench (docs/bench.md): dense is > 5 % faster only at <= 4 states, KLU > 5 % faster
+ * from 10 states on; the fitted crossover is at 5-6 states.
+ *
+ * The Jacobian's density does not move that crossover, so auto decides by size alone.
+ * Measured (make bench, section "Dense vs KLU against the Jacobian's density":
+ * tests/bench/ls_crossover.c, BDF on synthetic stiff linear ODEs, best of 3, 2 cores):
+ * dense/KLU time ratio (> 1: KLU faster)
+ *
+ *   states                          8     12     16     32     64    128    256    384
+ *   random pattern, 100 % dense    1.05   1.04   1.11   1.28   1.55   1.80   1.87   1.78
+ *   random pattern, ~55 % dense    0.98   1.13   0.94   1.51   2.07   2.14   2.34   2.20
+ *   modal coupling, ~55 % dense    1.00   1.07   1.14   1.53   2.13   2.74   3.29   4.97
+ *   block diagonal (uncoupled)     1.07   1.18   1.19   1.57   2.50   4.67   8.61  13.1
+ *
+ * (the random patterns fill their LU factors completely from ~30 % density on: KLU's worst
+ * case).  Above 6 states dense is > 5 % faster at 1 of 117 measured points (0.94, within
+ * the noise of this shared machine; 0.97-1.17 in a 7-repetition rerun of 6-24 states):
+ * at any density it is at best even at 8-16 states and KLU's left-looking
+ * factorization streams one column at a time, SUNDIALS' dense LU (right-looking, no BLAS)
+ * sweeps the whole trailing matrix per pivot.  The delayed model with 200 flexural modes
+ * at delay 0 (412 states, nnz 82824, 49 % dense) runs 11x faster on KLU (0.2 s of Fig. 8:
+ * dense 179 s, KLU 16.2 s), although KLU's own estimate puts its factors at 74 % of n^2:
+ * the displacement rows of I - gamma J hold two entries, so eliminating them costs O(n^2)
+ * and leaves a dense 206 x 206 block, ~8x fewer flops than a dense LU of 412.  So no
+ * density threshold (nnz > f n^2 -> dense) exists that would pay off; a LAPACK-backed dense
+ * solver (OpenBLAS dgetrf) could change this and should be re-measured then. */
+#define BP_AUTO_DENSE_MAX 6
+
+/* 1 when linear_solver = auto uses KLU for this Jacobian pattern (by its size, above). */
+int bp_solver_auto_klu(const bp_jacpattern *p);
+
+bp_solver_opts bp_solver_opts_from_case(const bp_case *c);
+
+/* Create and initialise the integrator of o->method at (t0, y0).  On failure returns a non-zero status and
+ * writes a message into err (size errlen). */
+int bp_solver_create(const bp_ode *ode, const bp_solver_opts *o, double t0, const double *y0,
+                     bp_solver **out, char *err, size_t errlen);
+/* Restart at (t0, y0) after a discontinuity (CVodeReInit, ERKStepReInit; statistics are
+ * kept). */
+int bp_solver_reinit(bp_solver *s, double t0, const double *y0);
+/* Never step past tstop (must be set again after each stop in SUNDIALS 6.4). */
+int bp_solver_set_stop(bp_solver *s, double tstop);
+/* Integrate to tout (normal mode) or one internal step (one_step = 1).  Writes the time
+ * reached and y there.  Returns 0 or the (negative) SUNDIALS flag; on failure err holds
+ * the flag name, the time reached and a hint.  In normal mode ERK lands on tout exactly
+ * (its dense output is of lower order than its steps); CVODE interpolates. */
+int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached, double *y,
+                      char *err, size_t errlen);
+/* Interpolated y (k = 0) or its k-th derivative at t within the last step (CVodeGetDky,
+ * ERKStepGetDky). */
+int bp_solver_dky(bp_solver *s, double t, int k, double *out);
+void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st);
+void bp_solver_free(bp_solver *s);
+/* 1 when the solver's dense output is of lower order than its steps, so a driver that
+ * wants full accuracy at its output times must stop there (ERK); 0 for CVODE. */
+int bp_solver_lands_on_outputs(const bp_solver *s);
+/* The order-`order` ERK pair (4, 6, 8): its stage count and its stability limit on the
+ * imaginary axis, beta = the largest h w for which the undamped oscillation y' = i w y
+ * does not grow (computed from the Butcher table).  Returns 0 or -1 (no such order). */
+int bp_solver_erk_stability(int order, double *beta, int *stages);
+/* "cvode" or "erk". */
+const char *bp_solver_type_name(const bp_solver *s);
+
+/* Reuse of the integrator memory across runs (a sweep worker's consecutive points): a slot
+ * keeps the solver of the last run.  bp_solver_acquire recycles it when the new problem
+ * has the same size, method, resolved linear solver (dense / KLU) and Jacobian pattern
+ * (n, colptr, rowind equal): CVodeReInit, then the tolerances, max_steps and max_step
+ * set again (CVODE keeps options across a re-init), the statistics and the non-finite
+ * breaker reset; the matrix, the linear and nonlinear solvers and the vectors are kept.
+ * The result is identical to a new solver's: CVodeReInit resets exactly what CVodeInit
+ * initialises, and the first CVode call re-initialises the linear solver interface
+ * (counters) and the linear solver (KLU: a new symbolic analysis and full factorization,
+ * as for a new solver; SUNDIALS 6.4 does this on every re-init, also at breakpoints).
+ * A stop time is never cleared (SUNDIALS 6.4 has no CVodeClearStopTime): set one before
+ * advancing, as bp_run does.  Otherwise (slot NULL, empty or incompatible) it is
+ * bp_solver_create.  Statistics are per acquisition. */
+typedef struct {
+    bp_solver *idle;      /* the solver kept for the next run (NULL: none)              */
+    long created, reused; /* acquisitions that built a new solver / recycled the idle one */
+} bp_solver_slot;
+int bp_solver_acquire(bp_solver_slot *slot, const bp_ode *ode, const bp_solver_opts *o,
+                      double t0, const double *y0, bp_solver **out, char *err, size_t errlen);
+/* Give s back: kept in the slot when reusable (the run succeeded), freed otherwise or
+ * when slot is NULL. */
+void bp_solver_release(bp_solver_slot *slot, bp_solver *s, int reusable);
+/* Free the kept solver. */
+void bp_solver_slot_clear(bp_solver_slot *slot);
+
+#endif
