@@ -1325,7 +1325,7 @@ int main(void)
     test_short_delay();
     test_source();
     double wall = now_s() - t0;
+    /* information only: speed targets live in make bench, never in a timed unit test */
     printf("total %.2f s\n", wall);
-    CHECK_ABS("total runtime < 5 s", wall, 0.0, 5.0);
     return bp_check_end();
 }

@@ -17,9 +17,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
-
-/* OpenBLAS's, when that is the BLAS bpsim is linked with (weak: any BLAS will do). */
-extern void openblas_set_num_threads(int n) __attribute__((weak));
+#include "run/blasthreads.h"
 
 void cli_one_blas_thread(char **argv)
 {
@@ -29,6 +27,5 @@ void cli_one_blas_thread(char **argv)
     setenv("OPENBLAS_NUM_THREADS", "1", 1);
     setenv("OMP_NUM_THREADS", "1", 1);
     execv("/proc/self/exe", argv);
-    if (openblas_set_num_threads)   /* not re-executed: at least no parallel BLAS calls */
-        openblas_set_num_threads(1);
+    bp_blas_single_thread();   /* not re-executed: at least no parallel BLAS calls */
 }
