@@ -12,8 +12,7 @@
 #     allowed), a read-only tmpfs, a read-only directory for an unprivileged user (setpriv):
 #     exit 4, a clear message, nothing committed, no temporaries left;
 #   - SIGINT / SIGTERM during the integration and during the writing of the files.
-# Checks marked XFAIL reproduce bugs reported but not fixed yet: they do not fail the test
-# unless BP_STRICT=1 (an XPASS means the bug looks fixed: make it a plain check).
+# Every check is a plain check: a failure found once and fixed stays here as a regression.
 set -u
 BPSIM=${BPSIM:-build/bpsim}
 case $BPSIM in /*) ;; *) BPSIM=$(pwd)/$BPSIM;; esac
@@ -25,22 +24,14 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
-fail=0; n=0; xf=0; xp=0
+fail=0; n=0
 
 ok()   { n=$((n+1)); echo "  ok   $1"; }
 bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
 skip() { echo "  skip $1"; }
 
-# xfail BUG DESCRIPTION STATUS(0 = the check passed)
-xfail() {
-  if [ "${BP_STRICT:-0}" != 0 ]; then
-    if [ "$3" -eq 0 ]; then ok "$2"; else bad "$2 (bug $1)"; fi
-  elif [ "$3" -eq 0 ]; then xp=$((xp+1)); echo "  XPASS $2 (bug $1 looks fixed: make it a plain check)"
-  else xf=$((xf+1)); echo "  XFAIL $2 (bug $1, reported, not fixed yet)"; fi
-}
-
-# fixed BUG DESCRIPTION STATUS: a reported bug that has been fixed, now a plain check
-fixed() { if [ "$3" -eq 0 ]; then ok "$2 (bug $1, fixed)"; else bad "$2 (bug $1 is back)"; fi; }
+# regression DESCRIPTION STATUS: a failure found and fixed once, kept as a plain check
+regression() { if [ "$2" -eq 0 ]; then ok "$1"; else bad "$1 (a fixed failure is back)"; fi; }
 
 # run_expect CODE "PATTERN" -- command... : sets $rc, $tmp/out, $tmp/err; returns 0 when
 # the exit status is CODE and stderr contains PATTERN (a fixed string)
@@ -126,7 +117,7 @@ no_outputs "$tmp/huge" && ok "overflowing RHS: no output" || bad "overflowing RH
 # the delayed model must honour solver.max_steps like the others
 run_expect 3 "CV_TOO_MUCH_WORK" -- "$BPSIM" run "$good" --set model.type=delayed \
   --set model.delay_s=0.001 --set solver.max_steps=3 -o "$tmp/fail-delayed"
-fixed F "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
+regression "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
 
 echo "# tolerances"
 expect 2 "solver.rtol = 1e-15: out of range (allowed: [1e-14, 1])" "rtol below the floor" -- \
@@ -157,7 +148,7 @@ run_expect 2 "mu_r" -- "$BPSIM" run "$tmp/cmu.ini" -o "$tmp/cmu"
 st=$?
 [ "$st" -ne 0 ] && [ -f "$tmp/cmu/history.csv" ] && grep -qi nan "$tmp/cmu/history.csv" &&
   echo "       (now: exit $rc, NaN in $(head -1 "$tmp/cmu/history.csv" | cut -d, -f4))"
-fixed B "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
+regression "cable model with beam.mu_r and no beam: refused (exit 2), not mp = 0 and NaN" $st
 
 echo "# degenerate cases are computed without NaN (the weightless closed form's: beam.gravity = none)"
 for kv in "1.875104068711961|coalescence point (cantilever root 1)" \
@@ -182,7 +173,7 @@ for ts in 0.3 0.6 0.7; do
   run_expect 0 "" -- "$BPSIM" run "$good" --set base.duration_s=$ts -o "$tmp/stop"
   st=$?
   [ "$st" -ne 0 ] && echo "       (now: exit $rc: $(head -c 160 "$tmp/err"))"
-  fixed A "base.duration_s = $ts with output.dt_s = 0.1: runs" $st
+  regression "base.duration_s = $ts with output.dt_s = 0.1: runs" $st
 done
 
 echo "# unwritable outputs"
@@ -290,7 +281,7 @@ for spec in INT:history.csv:fifo TERM:summary.json:hold HUP:history.csv:fifo; do
       ok "SIG$sig while writing $f: nothing committed" || bad "SIG$sig while writing $f committed: $(ls -A "$d")"
     no_temporaries "$d"; st=$?
     [ $st -ne 0 ] && echo "       (left behind: $(ls -A "$d" | tr '\n' ' '))"
-    fixed I "SIG$sig while writing $f: the temporary files are removed" $st
+    regression "SIG$sig while writing $f: the temporary files are removed" $st
   else
     kill $pid 2>/dev/null; wait $pid 2>/dev/null
     bad "SIG$sig while writing $f: bpsim never reached the write (shim set-up failed)"
@@ -304,7 +295,7 @@ echo "# case-file lines"
 { printf '; %0240d\n' 0; cat "$good"; } > "$tmp/longcomment.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/longcomment.ini" -o "$tmp/lc"; st=$?
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-fixed C "a 242-character comment line is accepted" $st
+regression "a 242-character comment line is accepted" $st
 "$BPSIM" run "$good" -o "$tmp/lc0" >/dev/null 2>&1
 for form in '; %05000d' '# %05000d' '   ;%05000d' '\t# %05000d'; do
   { printf "$form\\n" 0; cat "$good"; } > "$tmp/lc5k.ini"
@@ -318,7 +309,7 @@ snap=$(awk 'BEGIN { for (i = 1; i <= 40; i++) printf "%s%.3f", (i > 1 ? ", " : "
 run_expect 0 "" -- "$BPSIM" run "$tmp/longlist.ini" -o "$tmp/ll"
 st=$?
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-fixed C "a 40-value snapshots_s line (${#snap} characters): accepted" $st
+regression "a 40-value snapshots_s line (${#snap} characters): accepted" $st
 [ "$st" -eq 0 ] && [ "$(head -1 "$tmp/ll/snapshots.csv" | tr ',' '\n' | grep -c '^w_m_at_')" -eq 40 ] &&
   ok "the 40 snapshots are all taken" || bad "40 snapshots: $(head -1 "$tmp/ll/snapshots.csv" | head -c 200)"
 # the longest list bpsim takes: 64 values with 17 digits, then an inline comment
@@ -398,7 +389,7 @@ sed 's/^length_m = 5$/  length_m = 5/' "$good" > "$tmp/ws.ini"
 run_expect 0 "" -- "$BPSIM" run "$tmp/ws.ini" -o "$tmp/ind"; st=$?
 if [ "$st" -ne 0 ] && grep -qi "indented\|leading white" "$tmp/err"; then st=0; fi
 [ "$st" -ne 0 ] && echo "       (now: $(head -c 160 "$tmp/err"))"
-fixed C2 "an indented key line is read as a key (or refused as indented)" $st
+regression "an indented key line is read as a key (or refused as indented)" $st
 
-echo "failures: $n checks, $fail failed, $xf known bugs (XFAIL), $xp XPASS"
+echo "failures: $n checks, $fail failed"
 [ "$fail" -eq 0 ]
