@@ -15,8 +15,14 @@
 
 #include "api/apitable.h"
 #include "io/case.h"
+#include "io/status.h"
 #include "models/model.h"
 #include "run/run.h"
+
+/* the public statuses are the library's (io/status.h), so a status passes through */
+_Static_assert((int)BPSIM_ERR_INPUT == (int)BP_ERR_INPUT &&
+               (int)BPSIM_ERR_SOLVER == (int)BP_ERR_SOLVER && (int)BPSIM_ERR_IO == (int)BP_ERR_IO,
+               "bpsim_status and bp_status disagree");
 
 struct bpsim_case {
     char path[1024];

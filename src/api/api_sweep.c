@@ -1,6 +1,7 @@
 /* api_sweep.c - bpsim_sweep (bpsim.h): `bpsim sweep CASE --vary ... -o DIR [--resume]`
  * through the same plan, store, fork pool and assembly (sweep.h, docs/batch.md). */
 #include <stdio.h>
+#include "io/status.h"
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -20,7 +21,7 @@ static int sweep_points(const bp_sweep_plan *p, const bp_sweep_opts *o, char *er
     long n_todo = 0, *todo = bp_sweep_todo(p, o, &n_todo, &st);
     if (!todo) {
         snprintf(err, errlen, "out of memory listing the points");
-        return 4;
+        return BP_ERR_IO;
     }
     if (!o->resume && st.stored_before > 0) {
         snprintf(err, errlen, "%s already holds %ld stored points of this sweep: add "

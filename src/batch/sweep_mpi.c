@@ -7,6 +7,7 @@
  * themselves).  Rank 0 polls with MPI_Iprobe so that SIGINT / SIGTERM can stop it; it
  * then aborts the job, and every row received so far is stored for --resume. */
 #include "run/blasthreads.h"
+#include "io/status.h"
 #include "batch/sweep.h"
 
 #include <stdio.h>
@@ -182,7 +183,7 @@ int bp_sweep_mpi_farm(const bp_sweep_plan *p, const bp_sweep_opts *o, const long
 {
     (void)p; (void)o; (void)todo; (void)n_todo; (void)st;
     snprintf(err, errlen, "this bpsim was built without MPI (build with `make MPI=1`)");
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 #endif

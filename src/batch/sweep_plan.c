@@ -2,6 +2,7 @@
  * product in canonical order, the fingerprint that identifies a sweep across resumes,
  * shards and hosts, and the case of one point (--set semantics). */
 #include "batch/sweep.h"
+#include "io/status.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -76,7 +77,7 @@ int bp_sweep_parse_spec(const char *key, const char *spec, bp_sweep_axis *ax, ch
     char buf[512];
     if (strlen(spec) >= sizeof buf) {
         snprintf(err, errlen, "--vary %s: SPEC longer than %zu characters", key, sizeof buf - 1);
-        return 2;
+        return BP_ERR_INPUT;
     }
     snprintf(buf, sizeof buf, "%s", spec);
     if (strchr(buf, ':')) {
@@ -92,7 +93,7 @@ int bp_sweep_parse_spec(const char *key, const char *spec, bp_sweep_axis *ax, ch
             snprintf(err, errlen, "--vary %s=%s: expected a:b:n (n evenly spaced values from "
                      "a to b), log:a:b:n (geometric, a, b > 0) or a list a,b,c; n is an "
                      "integer in [1, 1000000]", key, spec);
-            return 2;
+            return BP_ERR_INPUT;
         }
         for (int i = 0; i < n; ++i) {
             double v;
@@ -102,7 +103,7 @@ int bp_sweep_parse_spec(const char *key, const char *spec, bp_sweep_axis *ax, ch
             else v = a + (b - a) * i / (n - 1);
             char num[40];
             snprintf(num, sizeof num, "%.12g", v);
-            if (add_value(ax, num)) { axis_free(ax); snprintf(err, errlen, "out of memory"); return 2; }
+            if (add_value(ax, num)) { axis_free(ax); snprintf(err, errlen, "out of memory"); return BP_ERR_INPUT; }
         }
         return 0;
     }
@@ -115,9 +116,9 @@ int bp_sweep_parse_spec(const char *key, const char *spec, bp_sweep_axis *ax, ch
             snprintf(err, errlen, "--vary %s=%s: empty or quoted value in the list (expected "
                      "a,b,c)", key, spec);
             axis_free(ax);
-            return 2;
+            return BP_ERR_INPUT;
         }
-        if (add_value(ax, tok)) { axis_free(ax); snprintf(err, errlen, "out of memory"); return 2; }
+        if (add_value(ax, tok)) { axis_free(ax); snprintf(err, errlen, "out of memory"); return BP_ERR_INPUT; }
     }
     return 0;
 }
@@ -158,7 +159,7 @@ int bp_sweep_point_case(const bp_sweep_plan *p, long i, bp_case *c, bp_case_erro
 {
     if (p->n_set + p->n_axes > BP_MAX_SET) {
         fill_err(err, "", "", "too many --set and --vary (at most 256 together)");
-        return 2;
+        return BP_ERR_INPUT;
     }
     const char *sets[BP_MAX_SET];
     char assign[BP_SWEEP_MAX_AXES][700];
@@ -202,7 +203,7 @@ int bp_sweep_point_case(const bp_sweep_plan *p, long i, bp_case *c, bp_case_erro
                      "(a derived key of the case, beam.kappa_o or beam.mu_r, sets it): vary "
                      "the derived key instead, or remove it from the case file", i, f.value);
             fill_err(err, p->axes[a].key, given, msg);
-            return 2;
+            return BP_ERR_INPUT;
         }
     }
     return 0;
@@ -225,7 +226,7 @@ static int read_case(bp_sweep_plan *p, const char *path, char *err, size_t errle
     bp_case_error e;
     if (bp_case_read_text(path, &p->case_text, &p->case_len, &e)) {
         bp_case_error_format(&e, err, errlen);
-        return 2;
+        return BP_ERR_INPUT;
     }
     return 0;
 }
@@ -260,7 +261,7 @@ static int check_point(const bp_sweep_plan *p, long i, char *err, size_t errlen)
                               p->axes[a].key, p->axes[a].values[idx[a]]);
     snprintf(err, errlen, "%s\n  (sweep point %ld: %s; fix the --vary range, the --set "
              "overrides or the case file)", text, i, where);
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
@@ -271,7 +272,7 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
     if (strlen(case_path) >= sizeof p->case_path) {   /* never truncated */
         snprintf(err, errlen, "the case file's path is %zu characters long (at most %zu)",
                  strlen(case_path), sizeof p->case_path - 1);
-        return 2;
+        return BP_ERR_INPUT;
     }
     snprintf(p->case_path, sizeof p->case_path, "%s", case_path);
     const char *base = strrchr(case_path, '/');
@@ -281,10 +282,10 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
     p->modes_only = modes_only;
     if (n_vary > BP_SWEEP_MAX_AXES) {
         snprintf(err, errlen, "at most %d --vary axes", BP_SWEEP_MAX_AXES);
-        return 2;
+        return BP_ERR_INPUT;
     }
     p->set = calloc((size_t)(n_set ? n_set : 1), sizeof(char *));
-    if (!p->set) { snprintf(err, errlen, "out of memory"); return 2; }
+    if (!p->set) { snprintf(err, errlen, "out of memory"); return BP_ERR_INPUT; }
     for (int k = 0; k < n_set; ++k)
         if (!(p->set[p->n_set++] = strdup(set[k]))) { snprintf(err, errlen, "out of memory"); goto fail; }
     p->n_points = 1;
@@ -350,7 +351,7 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
     return 0;
 fail:
     bp_sweep_plan_free(p);
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 int bp_sweep_selected(const bp_sweep_plan *p, const bp_sweep_opts *o, long i)

@@ -10,6 +10,7 @@
  * bp_sweep_stop_signal: the parent stops dispatching, terminates the workers and returns
  * 128 + signal; every finished point is already stored, so --resume loses nothing. */
 #include "run/blasthreads.h"
+#include "io/status.h"
 #include "batch/sweep.h"
 
 #include <errno.h>
@@ -271,7 +272,7 @@ int bp_sweep_run_pool(const bp_sweep_plan *p, const bp_sweep_opts *o, const long
         free(w);
         free(requeue);
         snprintf(err, errlen, "out of memory");
-        return 4;
+        return BP_ERR_IO;
     }
     for (int j = 0; j < nw; ++j) w[j].task_fd = -1;
     int n_requeue = 0;

@@ -17,6 +17,7 @@
  * concurrent writers (workers, shards, GNU parallel jobs, MPI) never share a file and a
  * point can never be stored twice. */
 #include "batch/sweep.h"
+#include "io/status.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -40,7 +41,7 @@ static int write_atomic(const char *dir, const char *sub, const char *name,
 {
     int fd = bp_fs_open_dir(dir, sub, 0, err, errlen);
     if (fd < 0)
-        return 4;
+        return BP_ERR_IO;
     const char *label = dir;
     char *lab = NULL;
     if (sub && (lab = malloc(strlen(dir) + strlen(sub) + 2))) {
@@ -71,13 +72,13 @@ int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen)
 {
     int dfd = bp_fs_open_dir(dir, NULL, 1, err, errlen);
     if (dfd < 0)
-        return 4;
+        return BP_ERR_IO;
     int fd = openat(dfd, ".bpsim-sweep.lock", O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
     int e = errno;
     close(dfd);
     if (fd < 0) {
         snprintf(err, errlen, "cannot open %s/.bpsim-sweep.lock: %s", dir, strerror(e));
-        return 4;
+        return BP_ERR_IO;
     }
     if (flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB)) {
         e = errno;
@@ -122,7 +123,7 @@ int bp_sweep_store_id(const char *dir, bp_sweep_id *id, char *err, size_t errlen
     if (!fp) {
         snprintf(err, errlen, "%s: no sweep plan here (%s); run `bpsim sweep ... -o %s` or "
                  "`--plan` first", dir, strerror(errno), dir);
-        return 2;
+        return BP_ERR_INPUT;
     }
     char line[BP_SWEEP_LINE_MAX + 64];
     while (fgets(line, sizeof line, fp)) {
@@ -138,7 +139,7 @@ int bp_sweep_store_id(const char *dir, bp_sweep_id *id, char *err, size_t errlen
     if (strlen(id->fingerprint) != 16 || id->n_points < 1 || !id->columns[0]) {
         snprintf(err, errlen, "%s/plan.txt is not a complete bpsim sweep plan (remove it, or "
                  "the whole directory, and run the sweep again)", dir);
-        return 2;
+        return BP_ERR_INPUT;
     }
     return 0;
 }
@@ -147,20 +148,20 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
 {
     int pfd = bp_fs_open_dir(dir, "points", 1, err, errlen);
     if (pfd < 0)
-        return 4;
+        return BP_ERR_IO;
     close(pfd);
     FILE *have = open_read(dir, "plan.txt");
     if (have || errno != ENOENT) {
         if (have) fclose(have);
         bp_sweep_id id;
         if (bp_sweep_store_id(dir, &id, err, errlen))
-            return 2;
+            return BP_ERR_INPUT;
         if (strcmp(id.fingerprint, p->fingerprint)) {
             snprintf(err, errlen, "%s holds another sweep (fingerprint %s; this one is %s: the "
                      "case file, --set, --vary or --modes-only differ): use another -o DIR, "
                      "or remove %s to start this sweep there", dir, id.fingerprint,
                      p->fingerprint, dir);
-            return 2;
+            return BP_ERR_INPUT;
         }
         return 0;
     }
@@ -172,7 +173,7 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
     if (!txt || bp_sweep_header(p, 1, cols, sizeof cols)) {
         free(txt);
         snprintf(err, errlen, "out of memory");
-        return 4;
+        return BP_ERR_IO;
     }
     size_t o = (size_t)snprintf(txt, cap, "# bpsim sweep plan (the fingerprint identifies the "
                                 "sweep for --resume, --shard and merge; do not edit)\n"
@@ -212,7 +213,7 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
         free(txt);
         free(man);
         snprintf(err, errlen, "out of memory writing the plan");
-        return 4;
+        return BP_ERR_IO;
     }
     man[mo] = 0;
     const char *pm[1] = {man}, *pt[1] = {txt};
@@ -427,7 +428,7 @@ static int copy_file(const char *from_dir, const char *to_dir, const char *name,
     FILE *fp = open_read(from_dir, name);
     if (!fp) {
         snprintf(err, errlen, "cannot read %s/%s: %s", from_dir, name, strerror(errno));
-        return 4;
+        return BP_ERR_IO;
     }
     size_t cap = 1 << 16, n = 0;
     char *buf = malloc(cap);
@@ -441,7 +442,7 @@ static int copy_file(const char *from_dir, const char *to_dir, const char *name,
         }
     }
     fclose(fp);
-    if (!buf) { snprintf(err, errlen, "out of memory copying %s/%s", from_dir, name); return 4; }
+    if (!buf) { snprintf(err, errlen, "out of memory copying %s/%s", from_dir, name); return BP_ERR_IO; }
     buf[n] = 0;
     const char *parts[1] = {buf};
     int rc = write_atomic(to_dir, NULL, name, parts, 1, 0, err, errlen);
@@ -455,7 +456,7 @@ static int prepare_out(int n_dirs, const char *const *dirs, const char *out_dir,
 {
     int pfd = bp_fs_open_dir(out_dir, "points", 1, err, errlen);
     if (pfd < 0)
-        return 4;
+        return BP_ERR_IO;
     close(pfd);
     *out_is_src = -1;
     for (int d = 0; d < n_dirs; ++d)
@@ -469,11 +470,11 @@ static int prepare_out(int n_dirs, const char *const *dirs, const char *out_dir,
     if (have) fclose(have);
     bp_sweep_id other;
     if (bp_sweep_store_id(out_dir, &other, err, errlen))
-        return 2;
+        return BP_ERR_INPUT;
     if (strcmp(other.fingerprint, id->fingerprint)) {
         snprintf(err, errlen, "%s already holds another sweep (fingerprint %s, the shards have "
                  "%s): choose another -o", out_dir, other.fingerprint, id->fingerprint);
-        return 2;
+        return BP_ERR_INPUT;
     }
     return 0;
 }
@@ -523,7 +524,7 @@ static int assemble_rows(const bp_sweep_id *id, int ncols, int n_dirs, const cha
 {
     char tmp[BP_FS_NAME_MAX];
     if (bp_fs_check_replaceable(ofd, out_dir, "sweep.csv", err, errlen))
-        return 4;
+        return BP_ERR_IO;
     int fd = bp_fs_create_temp(ofd, out_dir, "sweep.csv", tmp, err, errlen);
     FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!fp) {
@@ -532,7 +533,7 @@ static int assemble_rows(const bp_sweep_id *id, int ncols, int n_dirs, const cha
             close(fd);
             unlinkat(ofd, tmp, 0);
         }
-        return 4;
+        return BP_ERR_IO;
     }
     int bad = fprintf(fp, "%s\n", id->columns) < 0, e = 0;
     char missing[256] = "", *prow = NULL, lead[32];
@@ -570,14 +571,14 @@ static int assemble_rows(const bp_sweep_id *id, int ncols, int n_dirs, const cha
         if (bad != 2)
             snprintf(err, errlen, "error writing %s/%s: %s", out_dir, tmp,
                      e ? strerror(e) : "write error");
-        return 4;
+        return BP_ERR_IO;
     }
     if (*n_missing && !partial) {
         unlinkat(ofd, tmp, 0);
         snprintf(err, errlen, "%ld of %ld points are not stored yet (%s%s): run the missing "
                  "shards (or the sweep with --resume), or merge with --partial", *n_missing,
                  id->n_points, missing, *n_missing > 8 ? ", ..." : "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (bp_fs_check_replaceable(ofd, out_dir, "sweep.csv", err, errlen) ||
         renameat(ofd, tmp, ofd, "sweep.csv")) {
@@ -585,7 +586,7 @@ static int assemble_rows(const bp_sweep_id *id, int ncols, int n_dirs, const cha
             snprintf(err, errlen, "cannot rename %s/%s to sweep.csv: %s", out_dir, tmp,
                      strerror(errno));
         unlinkat(ofd, tmp, 0);
-        return 4;
+        return BP_ERR_IO;
     }
     return 0;
 }
@@ -597,18 +598,18 @@ int bp_sweep_assemble(int n_dirs, const char *const *dirs, const char *out_dir, 
     bp_sweep_id id, other;
     if (n_dirs < 1) {
         snprintf(err, errlen, "no sweep directory given");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (bp_sweep_store_id(dirs[0], &id, err, errlen))
-        return 2;
+        return BP_ERR_INPUT;
     for (int d = 1; d < n_dirs; ++d) {
         if (bp_sweep_store_id(dirs[d], &other, err, errlen))
-            return 2;
+            return BP_ERR_INPUT;
         if (strcmp(other.fingerprint, id.fingerprint)) {
             snprintf(err, errlen, "%s (fingerprint %s) and %s (fingerprint %s) hold different "
                      "sweeps: merge only the shards of one sweep", dirs[0], id.fingerprint,
                      dirs[d], other.fingerprint);
-            return 2;
+            return BP_ERR_INPUT;
         }
     }
     int out_is_src;
@@ -619,7 +620,7 @@ int bp_sweep_assemble(int n_dirs, const char *const *dirs, const char *out_dir, 
     for (const char *c = id.columns; (c = strchr(c, ',')); ++c) ++ncols;
     int ofd = bp_fs_open_dir(out_dir, NULL, 0, err, errlen);
     if (ofd < 0)
-        return 4;
+        return BP_ERR_IO;
     int *pfd = malloc((size_t)n_dirs * sizeof *pfd);
     char *line = malloc(2 * (size_t)BP_SWEEP_LINE_MAX);
     FILE *plan = open_read(dirs[0], "plan.csv");
@@ -629,7 +630,7 @@ int bp_sweep_assemble(int n_dirs, const char *const *dirs, const char *out_dir, 
         if (plan) fclose(plan);
         close(ofd);
         snprintf(err, errlen, "out of memory");
-        return 4;
+        return BP_ERR_IO;
     }
     for (int d = 0; d < n_dirs; ++d) pfd[d] = bp_sweep_store_points(dirs[d]);
     if (plan) {   /* skip the header */

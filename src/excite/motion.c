@@ -2,6 +2,7 @@
  * docs/base-motion.md §2): the knots, their exact integration, the baseline correction,
  * evaluation and the list of places where the integrator must stop. */
 #include "excite/motion.h"
+#include "io/status.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -296,7 +297,7 @@ int bp_motion_move(double distance_m, double max_speed_m_s, double max_accel_m_s
     if (!(D > 0.0 && isfinite(D)) || !(max_speed_m_s > 0.0) || !(max_accel_m_s2 > 0.0) ||
         !isfinite(max_speed_m_s) || !isfinite(max_accel_m_s2) ||
         !(max_jerk_m_s3 >= 0.0 && isfinite(max_jerk_m_s3)) || !(start_s >= 0.0))
-        return 2;
+        return BP_ERR_INPUT;
     phases p;
     move_phases(D, max_speed_m_s, max_accel_m_s2, max_jerk_m_s3, &p);
     int pre = start_s > 0.0;

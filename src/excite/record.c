@@ -4,6 +4,7 @@
  * device or a FIFO named as a record cannot block or stream forever), then parsed line by
  * line with the line counted, so every refusal names its line. */
 #include "excite/record.h"
+#include "io/status.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -25,7 +26,7 @@ static int fail(bp_record_error *e, int line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(e->message, sizeof e->message, fmt, ap);
     va_end(ap);
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 bp_record_format bp_record_format_of(const char *path)

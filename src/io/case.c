@@ -14,6 +14,7 @@
  * given to the handler in place of an empty one), so that sections, duplicate keys and
  * every error keep their meaning and their line numbers. */
 #include "io/case.h"
+#include "io/status.h"
 #include "modes/gravmodes.h"
 
 #include "excite/motion.h"
@@ -366,7 +367,7 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
         if (n >= BP_MAX_PATH) {
             set_err(err, file, line, full, value, "too long (%zu characters; at most %d)", n,
                     BP_MAX_PATH - 1);
-            return 2;
+            return BP_ERR_INPUT;
         }
         memset(field, 0, BP_MAX_PATH);
         memcpy(field, value, n);
@@ -379,7 +380,7 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
             if (!strcasecmp(value, f[i])) { *(int *)field = 0; return 0; }
         }
         set_err(err, file, line, full, value, "not a boolean (allowed: %s)", range);
-        return 2;
+        return BP_ERR_INPUT;
     }
     case K_ENUM:
         for (int i = 0; k->names[i]; ++i)
@@ -389,7 +390,7 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
                 return 0;
             }
         set_err(err, file, line, full, value, "unknown value (allowed: %s)", range);
-        return 2;
+        return BP_ERR_INPUT;
     case K_LIST: {
         double *arr = (double *)field;
         int *count = (int *)((char *)c + k->count_offset);
@@ -397,7 +398,7 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
         char *buf = strdup(value);   /* any length: the limits are BP_MAX_LIST values */
         if (!buf) {                  /* and, in a file, BP_MAX_LINE characters        */
             set_err(err, file, line, full, "", "no memory for the list%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         char *save = NULL;
         for (char *tok = strtok_r(buf, ",", &save); tok && !rc;
@@ -437,16 +438,16 @@ static int assign(bp_case *c, const key_def *k, const char *value, const char *f
             set_err(err, file, line, full, value, "%s (allowed: %s)",
                     prc > 0 ? "out of range (beyond double precision)" : "not a finite number",
                     range);
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (!in_range(k, v)) {
             set_err(err, file, line, full, value, "out of range (allowed: %s)", range);
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (k->type == K_INT || k->type == K_LONG) {
             if (v != floor(v)) {
                 set_err(err, file, line, full, value, "not an integer (allowed: %s)", range);
-                return 2;
+                return BP_ERR_INPUT;
             }
             if (k->type == K_INT) *(int *)field = (int)v;
             else *(long *)field = (long)v;
@@ -658,7 +659,7 @@ static int set_with_ctx(parse_ctx *p, const char *assignment)
     if (parse_assignment(assignment, section, key, &value)) {
         set_err(p->err, "--set", 0, assignment, "",
                 "expected --set section.key=value, e.g. --set beam.EI_Nm2=57.4%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     int idx;
     const key_def *k = find_key(section, key, &idx);
@@ -667,7 +668,7 @@ static int set_with_ctx(parse_ctx *p, const char *assignment)
         snprintf(full, sizeof full, "%s.%s", section, key);
         set_err(p->err, "--set", 0, full, value,
                 "unknown key (run `bpsim keys` for every section.key)%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     p->given_line[idx] = -1;   /* given on the command line */
     return assign(p->c, k, value, "--set", 0, p->err);
@@ -779,7 +780,7 @@ static int validate_record(parse_ctx *p)
     if (!c->record_file[0]) {
         set_err(p->err, p->file, line_of(p, "base", "motion"), "base.record_file", "",
                 "missing required key (base.motion = record needs the record file)%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     char path[BP_MAX_PATH + 1100];
     bp_case_record_path(c, path, sizeof path);
@@ -789,7 +790,7 @@ static int validate_record(parse_ctx *p)
     if (rc) {
         set_err(p->err, path, e.line, "base.record_file", c->record_file, "%s",
                 rc < 0 ? "no memory for the record" : e.message);
-        return 2;
+        return BP_ERR_INPUT;
     }
     double scale = bp_case_record_scale(c, r.format);
     for (long i = 0; i < r.n; ++i)
@@ -805,7 +806,7 @@ static int validate_record(parse_ctx *p)
         set_err(p->err, path, 0, "base.record_file", c->record_file, "%s", rc ?
                 "no memory for the record" : "the scaled record's motion is not finite "
                 "(values too large for base.record_scale, or samples too close in time)");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (!c->t_end_given) {
         c->t_end_s = end + c->record_pad_s;
@@ -814,7 +815,7 @@ static int validate_record(parse_ctx *p)
             snprintf(v, sizeof v, "%g", c->t_end_s);
             set_err(p->err, p->file, line, "solver.t_end_s", v, "the record's end plus "
                     "base.record_pad_s must be in (0, 1e6] s: give solver.t_end_s%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
     }
     return 0;
@@ -833,12 +834,12 @@ static int validate_move(parse_ctx *p)
             snprintf(full, sizeof full, "base.%s", req[i].k);
             set_err(p->err, p->file, line_of(p, "base", "motion"), full, "",
                     "missing required key (base.motion = move)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
     if (c->move_distance_m == 0.0) {
         set_err(p->err, p->file, line_of(p, "base", "move_distance_m"), "base.move_distance_m",
                 "0", "a move needs a distance (allowed: nonzero in [-1e4, 1e4] m)%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     bp_motion *m = NULL;
     int rc = bp_motion_move(c->move_distance_m, c->move_max_speed_m_s, c->move_max_accel_m_s2,
@@ -850,7 +851,7 @@ static int validate_move(parse_ctx *p)
                 "the move's profile is not finite for these limits (distance %g m, speed "
                 "%g m/s, acceleration %g m/s^2, jerk %g m/s^3)", c->move_distance_m,
                 c->move_max_speed_m_s, c->move_max_accel_m_s2, c->move_max_jerk_m_s3);
-        return 2;
+        return BP_ERR_INPUT;
     }
     return 0;
 }
@@ -863,7 +864,7 @@ static int validate_motion(parse_ctx *p)
                 motion_names[c->motion], "model.type = %s has no base (it prescribes the "
                 "swing); base.motion applies to linear, delayed and coupled (allowed here: "
                 "sine)", bp_model_name(c->type));
-        return 2;
+        return BP_ERR_INPUT;
     }
     return c->motion == BP_BASE_RECORD ? validate_record(p) : validate_move(p);
 }
@@ -892,7 +893,7 @@ static int check_buckling(parse_ctx *p)
             fp.pendulum ? " and the pendulum's" : "", gam, tip, c->nondimensional ?
             fp.EI_Nm2 : c->EI_Nm2, c->nondimensional ? "mb omega_o^2 lb^4" : "N m^2",
             EIc, c->nondimensional ? "mb omega_o^2 lb^4" : "N m^2");
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 static int validate_ctx(parse_ctx *p, int modes_only)
@@ -909,13 +910,13 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
                     "the nondimensional form (kappa_o, mu_r without EI_Nm2, length_m, "
                     "mass_per_length_kg_m) is only accepted by `bpsim modes`%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (!isfinite(c->mu_r) && c->enabled) {
             set_err(err, file, 0, "beam.mu_r", "",
                     "missing required key (with beam.kappa_o in place of the physical "
                     "properties, beam.mu_r is needed too)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         c->nondimensional = 1;
         if (!c->enabled) c->mu_r = INFINITY;
@@ -936,12 +937,12 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             snprintf(full, sizeof full, "%s.%s", req[i].s, req[i].k);
             set_err(err, file, 0, full, "",
                     "missing required key in [%s]", req[i].s);
-            return 2;
+            return BP_ERR_INPUT;
         }
     if (c->enabled && !isfinite(c->mass_kg) && !isfinite(c->mu_r)) {
         set_err(err, file, 0, "pendulum.mass_kg", "",
                 "missing required key in [pendulum] (or give beam.mu_r)%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     /* derived keys: kappa_o sets EI with the rest fixed; mu_r sets mp */
     if (isfinite(c->kappa_o)) {
@@ -949,7 +950,7 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         if (isfinite(c->EI_Nm2) && line_of(p, "beam", "EI_Nm2") && line_of(p, "beam", "kappa_o")) {
             set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
                     "give either beam.EI_Nm2 or beam.kappa_o, not both%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         c->EI_Nm2 = c->mass_per_length_kg_m * w * w * pow(c->length_m / c->kappa_o, 4.0);
     }
@@ -958,12 +959,12 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
                     "sets pendulum.mass_kg = mb lb/mu_r, so it needs beam.length_m and "
                     "beam.mass_per_length_kg_m%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (isfinite(c->mass_kg) && line_of(p, "pendulum", "mass_kg") && line_of(p, "beam", "mu_r")) {
             set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
                     "give either pendulum.mass_kg or beam.mu_r, not both%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         c->mass_kg = c->mass_per_length_kg_m * c->length_m / c->mu_r;
     }
@@ -972,15 +973,15 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         snprintf(v, sizeof v, "%g", c->mass_kg);
         set_err(err, file, 0, "pendulum.mass_kg", v,
                 "the (derived) pendulum mass must be finite and > 0%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (first_req == 0 && (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2))) {
         snprintf(v, sizeof v, "%g", c->EI_Nm2);
         set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (first_req == 0 && check_buckling(p))
-        return 2;
+        return BP_ERR_INPUT;
     if (modes_only)
         return 0;
     if (c->motion != BP_BASE_SINE) {
@@ -991,27 +992,27 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     int sine = c->motion == BP_BASE_SINE;
     if (sine && !isfinite(c->amplitude_m) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
         set_err(err, file, 0, "base.amplitude_m", "", "missing required key in [base]%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (sine && !isfinite(c->frequency_hz) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
         set_err(err, file, 0, "base.frequency_hz", "", "missing required key in [base]%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->type != BP_MODEL_LINEAR) {
         if (!isfinite(c->EA_N)) {
             set_err(err, file, 0, "cable.EA_N", "",
                     "missing required key in [cable] (model.type needs the cable)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (!isfinite(c->cable_density_kg_m3)) {
             set_err(err, file, 0, "cable.density_kg_m3", "",
                     "missing required key in [cable] (model.type needs the cable)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
         if (!c->enabled) {
             set_err(err, file, line_of(p, "pendulum", "enabled"), "pendulum.enabled", "false",
                     "model.type %s needs the pendulum", bp_model_name(c->type));
-            return 2;
+            return BP_ERR_INPUT;
         }
     }
     /* an initial swing: the coupled model has the cable angle as a state, the linear and
@@ -1035,19 +1036,19 @@ static int validate_ctx(parse_ctx *p, int modes_only)
                 set_err(err, file, line_of(p, "model", key), full, v,
                         "an initial swing needs the pendulum (pendulum.enabled = true; "
                         "allowed here: 0)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
     }
     if (c->erk_order != 4 && c->erk_order != 6 && c->erk_order != 8) {
         snprintf(v, sizeof v, "%d", c->erk_order);
         set_err(err, file, line_of(p, "solver", "erk_order"), "solver.erk_order", v,
                 "allowed: 4, 6 or 8%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->method == BP_METHOD_EXACT && c->type != BP_MODEL_LINEAR) {
         set_err(err, file, line_of(p, "solver", "method"), "solver.method", "exact",
                 "the closed form exists for model.type = linear only%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     /* a step shorter than the spacing of the doubles near t_end cannot advance time
      * (t + h == t): CVODE would spin until solver.max_steps ran out */
@@ -1057,19 +1058,19 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         set_err(err, file, line_of(p, "solver", "max_step_s"), "solver.max_step_s", v,
                 "below the time resolution of the run (%.3g s: the spacing of the times "
                 "near solver.t_end_s, where t + step == t; 0 = no limit)", t_res_s);
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->dt_s > c->t_end_s) {
         snprintf(v, sizeof v, "%g", c->dt_s);
         set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
                 "must not exceed solver.t_end_s%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->t_end_s / c->dt_s > 2e7) {
         snprintf(v, sizeof v, "%g", c->dt_s);
         set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
                 "more than 2e7 output rows: raise output.dt_s or lower solver.t_end_s%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     /* snapshot times after t_end are dropped by the run, with a warning (run.h); a list
      * with none inside the run is a mistake */
@@ -1081,14 +1082,14 @@ static int validate_ctx(parse_ctx *p, int modes_only)
                 "no snapshot within the run: every time is after solver.t_end_s = %s s "
                 "(allowed: at least one time in [0, %s] s; the later ones are dropped)", te,
                 te);
-        return 2;
+        return BP_ERR_INPUT;
     }
     for (int i = 0; i < c->n_stations; ++i)
         if (c->stations_m[i] > c->length_m) {
             snprintf(v, sizeof v, "%g", c->stations_m[i]);
             set_err(err, file, line_of(p, "axial", "stations_m"), "axial.stations_m", v,
                     "station beyond the beam tip (beam.length_m)%s", "");
-            return 2;
+            return BP_ERR_INPUT;
         }
     return 0;
 }
@@ -1118,15 +1119,15 @@ static int load_stream(FILE *fp, const char *path, int n_set, const char *const 
     free(p.buf);
     free(p.long_value);
     if (p.failed)
-        return 2;
+        return BP_ERR_INPUT;
     if (rc != 0) {
         set_err(err, path, rc > 0 ? rc : 0, "", "",
                 "malformed line (expected [section], key = value, or a ; comment)%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     for (int i = 0; i < n_set; ++i)
         if (set_with_ctx(&p, set[i]))
-            return 2;
+            return BP_ERR_INPUT;
     return modes_only == BP_CASE_PARSE_ONLY ? 0 : validate_ctx(&p, modes_only);
 }
 
@@ -1140,7 +1141,7 @@ static int load_begin(const char *path, bp_case *c, bp_case_error *err)
     if (strlen(path) >= sizeof c->path) {
         set_err(err, "", 0, "", "", "the case file's path is %zu characters long (at most "
                 "%zu)", strlen(path), sizeof c->path - 1);
-        return 2;
+        return BP_ERR_INPUT;
     }
     snprintf(c->path, sizeof c->path, "%s", path);
     const char *base = strrchr(path, '/');
@@ -1154,17 +1155,17 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
                  bp_case *c, bp_case_error *err)
 {
     if (load_begin(path, c, err))
-        return 2;
+        return BP_ERR_INPUT;
     FILE *fp = fopen(path, "r");
     if (!fp) {
         set_err(err, path, 0, "", "", "cannot read the case file: %s", strerror(errno));
-        return 2;
+        return BP_ERR_INPUT;
     }
     struct stat st;
     if (fstat(fileno(fp), &st) == 0 && S_ISDIR(st.st_mode)) {
         fclose(fp);
         set_err(err, path, 0, "", "", "is a directory, not a case file%s", "");
-        return 2;
+        return BP_ERR_INPUT;
     }
     int rc = load_stream(fp, path, n_set, set, modes_only, c, err);
     if (ferror(fp)) {   /* a read error is not the end of the file */
@@ -1221,12 +1222,12 @@ int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
                       const char *const *set, int modes_only, bp_case *c, bp_case_error *err)
 {
     if (load_begin(path, c, err))
-        return 2;
+        return BP_ERR_INPUT;
     /* fmemopen refuses an empty buffer: an empty case is one blank line */
     FILE *fp = len ? fmemopen((void *)text, len, "r") : fmemopen("\n", 1, "r");
     if (!fp) {
         set_err(err, path, 0, "", "", "cannot read the case text: %s", strerror(errno));
-        return 2;
+        return BP_ERR_INPUT;
     }
     int rc = load_stream(fp, path, n_set, set, modes_only, c, err);
     fclose(fp);

@@ -20,6 +20,7 @@
  * the columns of every modal state and of the first cable node, plus the chain's
  * block-tridiagonal links (docs (15)). */
 #include "models/coupled.h"
+#include "io/status.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -781,22 +782,22 @@ static int check_case(const bp_case *c, char *err, size_t errlen)
     if (!c->enabled) {
         snprintf(err, errlen, "model.type = coupled needs the pendulum (pendulum.enabled = "
                  "true)");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (!(c->mass_kg > 0) || !(c->cable_length_m > 0) || !(c->g_m_s2 > 0)) {
         snprintf(err, errlen, "model.type = coupled needs pendulum.mass_kg > 0, "
                  "pendulum.length_m > 0 and pendulum.g_m_s2 > 0");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->cable_model != BP_CABLE_RIGID && !(c->EA_N > 0 && isfinite(c->EA_N))) {
         snprintf(err, errlen, "cable.model = spring/distributed needs cable.EA_N > 0");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (c->cable_model == BP_CABLE_DISTRIBUTED &&
         !(c->cable_density_kg_m3 > 0 && c->area_m2 > 0 && c->segments >= 1)) {
         snprintf(err, errlen, "cable.model = distributed needs cable.density_kg_m3 > 0, "
                  "cable.area_m2 > 0 and cable.segments >= 1");
-        return 2;
+        return BP_ERR_INPUT;
     }
     return 0;
 }
@@ -828,7 +829,7 @@ static int beam_eigenset(bp_model *m, cpl_impl *C, const bp_case *c, bp_modecach
     bp_case_flex_params(c, 0, 1, &fp);
     if (bp_modecache_flex(cache, &fp, C->n, &C->modes)) {
         snprintf(err, errlen, "could not compute %d cantilever modes for this case", C->n);
-        return 2;
+        return BP_ERR_INPUT;
     }
     m->flex = C->modes;
     m->block_omega_rad_s[BP_BLK_FLEX] = C->modes->omega_rad_s;
@@ -860,7 +861,7 @@ static int axial_eigenset(bp_model *m, cpl_impl *C, const bp_case *c, char *err,
         return 0;
     if (!(c->axial_E_Pa > 0) || !(c->axial_density_kg_m3 > 0)) {
         snprintf(err, errlen, "model.axial needs axial.E_Pa > 0 and axial.density_kg_m3 > 0");
-        return 2;
+        return BP_ERR_INPUT;
     }
     C->Om = calloc((size_t)C->na, sizeof(double));
     C->phiA = calloc((size_t)C->na, sizeof(double));
@@ -989,7 +990,7 @@ static int initial_state(bp_model *m, cpl_impl *C, const bp_case *c, double *dX0
                  "stiffness cable.EA_N cannot hold the centrifugal force, or the static "
                  "stretch exceeds 100 %%)", c->initial_angle_rad, c->initial_rate_rad_s,
                  C->cable == BP_CABLE_SPRING ? "spring" : "distributed");
-        return 2;
+        return BP_ERR_INPUT;
     }
     evaluate(m, 0.0, m->y0, C->work, 0, &e1);
     *dX0 = e1.X - e0.X;

@@ -24,6 +24,7 @@
  * k Dt and t_s + k Dt.  Incremental responses against the linear model of the same case
  * (dwL, dQ_xxL; the paper's Fig. 8 layout) use the linear model's exact closed form. */
 #include <math.h>
+#include "io/status.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -306,7 +307,7 @@ static int mode_sets(bp_model *m, delayed_impl *D, const bp_case *c, bp_modecach
     if (bp_modecache_flex(mc, &fp, n.nf, &D->flex) ||
         bp_modecache_cable(mc, &cp, n.nc, &D->cable)) {
         snprintf(err, errlen, "could not compute the flexural or cable modes of this case");
-        return 2;
+        return BP_ERR_INPUT;
     }
     if (n.na) {
         bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
@@ -314,7 +315,7 @@ static int mode_sets(bp_model *m, delayed_impl *D, const bp_case *c, bp_modecach
                               c->cable_length_m, c->mass_kg, c->paper_projection};
         if (bp_modecache_axial(mc, &ap, n.na, &D->axial)) {
             snprintf(err, errlen, "could not compute the extensional modes of this case");
-            return 2;
+            return BP_ERR_INPUT;
         }
         D->EA_b = D->axial->bar_EA_N;
     }

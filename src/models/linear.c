@@ -16,6 +16,7 @@
  * w = w' = 0, i.e. b_j(0) = b_j'(0) = 0.  The tip shear is Q = mp yp'' = mp omega_o^2
  * (wL - yp) (paper Eq. A.7 with the linear pendulum Eq. 1d). */
 #include <math.h>
+#include "io/status.h"
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -253,7 +254,7 @@ static int linear_modes(bp_model *m, linear_impl *L, const bp_case *c, bp_modeca
     int n = c->flex_modes;
     if (bp_modecache_flex(mc, &fp, n, &L->modes)) {
         snprintf(err, errlen, "could not compute %d beam-pendulum modes for this case", n);
-        return 2;
+        return BP_ERR_INPUT;
     }
     m->flex = L->modes;
     m->block_omega_rad_s[BP_BLK_FLEX] = L->modes->omega_rad_s;

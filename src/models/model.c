@@ -1,5 +1,6 @@
 /* model.c - the registry of model descriptors and the parts every model shares (model.h). */
 #include "models/model.h"
+#include "io/status.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,7 +25,7 @@ int bp_model_build(const bp_model_ctx *ctx, bp_model **out)
         snprintf(ctx->err, ctx->errlen, "model.type = %s is not available in this version of "
                  "bpsim (available: linear, cable, axial, delayed, coupled)",
                  bp_model_name(ctx->c->type));
-        return 2;
+        return BP_ERR_INPUT;
     }
     return d->create(ctx, out);
 }

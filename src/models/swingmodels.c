@@ -13,6 +13,7 @@
  * which converges with the number of modes because the static part Fc is exact.
  * `cable.paper_projection = true` uses the printed N_cbj / N_ebj without the mass term. */
 #include <math.h>
+#include "io/status.h"
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -190,7 +191,7 @@ static int cable_create(const bp_model_ctx *ctx, bp_model **out)
     if (bp_modecache_cable(mc, &cp, n, &S->cable)) {
         snprintf(err, errlen, "could not compute %d cable modes for this case", n);
         bp_model_free(m);
-        return 2;
+        return BP_ERR_INPUT;
     }
     for (int j = 0; j < n; ++j) {
         S->nb[j] = S->cable->Nbj_over_Njj_m_N[j];
@@ -234,7 +235,7 @@ static int axial_create(const bp_model_ctx *ctx, bp_model **out)
         snprintf(err, errlen, "could not compute %d coupled extensional modes for this case",
                  n);
         bp_model_free(m);
-        return 2;
+        return BP_ERR_INPUT;
     }
     double lb = c->length_m;
     S->n_st = c->n_stations;

@@ -1,5 +1,6 @@
 /* modetable.c - the eigensets of a case as tables (modetable.h). */
 #include "modes/modetable.h"
+#include "io/status.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -70,18 +71,18 @@ int bp_modetable_flex(const bp_case *c, int n_modes, bp_table *modes, bp_table *
     if (!c->nondimensional && !isfinite(c->EI_Nm2)) {
         snprintf(err, errlen, "%s: beam.EI_Nm2 (or beam.kappa_o) is needed for the flexural "
                  "modes (use --cable or --axial for the axial subsystems)", c->path);
-        return 2;
+        return BP_ERR_INPUT;
     }
     int nm = n_modes ? n_modes : c->flex_modes;
     if (nm < 1 || nm > 200) {
         snprintf(err, errlen, "%s: %d modes: the number of modes must be in [1, 200]", c->path,
                  nm);
-        return 2;
+        return BP_ERR_INPUT;
     }
     bp_flexmodes *m = NULL;
     if (flex_set(c, nm, &m)) {
         snprintf(err, errlen, "%s: the eigenset could not be computed", c->path);
-        return 3;
+        return BP_ERR_SOLVER;
     }
     int rc = bp_table_init(modes, 8, flex_cols);
     for (int j = 0; j < nm && !rc; ++j) {
@@ -104,21 +105,21 @@ static int need_cable(const bp_case *c, char *err, size_t errlen)
         return 0;
     snprintf(err, errlen, "%s: cable modes need cable.EA_N, cable.density_kg_m3 and "
              "pendulum.mass_kg", c->path);
-    return 2;
+    return BP_ERR_INPUT;
 }
 
 int bp_modetable_cable(const bp_case *c, int n_modes, bp_table *t, bp_cablemodes **set,
                        char *err, size_t errlen)
 {
     if (need_cable(c, err, errlen))
-        return 2;
+        return BP_ERR_INPUT;
     int nm = n_modes ? n_modes : c->cable_modes;
     bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
                           c->mass_kg, c->paper_projection};
     bp_cablemodes *m;
     if (bp_cablemodes_create(&cp, nm, &m)) {
         snprintf(err, errlen, "%s: the cable eigenset could not be computed", c->path);
-        return 3;
+        return BP_ERR_SOLVER;
     }
     int rc = bp_table_init(t, 5, cable_cols);
     for (int j = 0; j < nm && !rc; ++j) {
@@ -136,7 +137,7 @@ int bp_modetable_axial(const bp_case *c, int n_modes, bp_table *t, bp_axialmodes
                        char *err, size_t errlen)
 {
     if (need_cable(c, err, errlen))
-        return 2;
+        return BP_ERR_INPUT;
     int nm = n_modes ? n_modes : c->axial_modes;
     bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
                           c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
@@ -144,7 +145,7 @@ int bp_modetable_axial(const bp_case *c, int n_modes, bp_table *t, bp_axialmodes
     bp_axialmodes *m;
     if (bp_axialmodes_create(&ap, nm, &m)) {
         snprintf(err, errlen, "%s: the extensional eigenset could not be computed", c->path);
-        return 3;
+        return BP_ERR_SOLVER;
     }
     int rc = bp_table_init(t, 4, axial_cols);
     for (int j = 0; j < nm && !rc; ++j) {

@@ -7,6 +7,7 @@
  * from the state reached.  CVodeSetStopTime is set again after each stop (SUNDIALS 6.4
  * clears it when reached).  Nothing is written until the whole run has succeeded. */
 #include "run/run.h"
+#include "io/status.h"
 
 #include "ode/methodpick.h"
 
@@ -149,7 +150,7 @@ static int emit_event(run_ctx *x, const event *e, double t, const double *y, cha
         if (!isfinite(y[k])) {
             snprintf(err, errlen, "the solution became non-finite at t = %g s (state "
                      "%d); hint: check the case parameters or tighten solver.rtol", t, k);
-            return 3;
+            return BP_ERR_SOLVER;
         }
     if (e->is_output) {
         m->output(m, t, y, x->row);
@@ -158,7 +159,7 @@ static int emit_event(run_ctx *x, const event *e, double t, const double *y, cha
                 snprintf(err, errlen, "%s is not finite at t = %g s (the case is "
                          "numerically degenerate: check extreme parameter values)",
                          m->cols[k], t);
-                return 3;
+                return BP_ERR_SOLVER;
             }
         if (bp_table_add_row(&x->r->history, x->row))
             return -1;
@@ -175,7 +176,7 @@ static int run_exact(run_ctx *x)
     if (!m->exact_state) {
         snprintf(x->err, x->errlen, "solver.method = exact: model %s has no closed form",
                  m->name);
-        return 2;
+        return BP_ERR_INPUT;
     }
     x->r->exact = 1;
     x->r->method = BP_METHOD_EXACT;
@@ -187,7 +188,7 @@ static int run_exact(run_ctx *x)
         if (m->exact_state(m, t, x->y)) {
             snprintf(x->err, x->errlen, "exact solution not available for this case "
                      "(resonant forcing or damping ratio >= 1): use solver.method = bdf");
-            return 3;
+            return BP_ERR_SOLVER;
         }
         for (; nb < m->n_breaks && t >= m->breaks_s[nb]; ++nb)
             if (m->at_break)   /* let the model switch its output formulas at t_s */
@@ -268,11 +269,11 @@ static int cross_breaks(run_ctx *x, bp_solver *s, int *next_break, double *t, do
         /* a segment within round-off of zero is not integrated (CVODE would refuse it
          * with CV_TOO_CLOSE): the state there is the state reached */
         if (tb - *t > tiny && bp_solver_advance(s, tb, 0, t, x->y, x->err, x->errlen))
-            return 3;
+            return BP_ERR_SOLVER;
         *t = tb;
         if (m->at_break && m->at_break(m, *next_break, tb, x->y)) {
             snprintf(x->err, x->errlen, "model failed at breakpoint t = %g s", tb);
-            return 3;
+            return BP_ERR_SOLVER;
         }
         bp_solver_reinit(s, tb, x->y);
         ++*next_break;
@@ -289,7 +290,7 @@ static int run_ode(run_ctx *x, const bp_solver_opts *opts, bp_solver_slot *slot)
     bp_model *m = x->m;
     bp_solver *s = NULL;
     if (bp_solver_acquire(slot, &m->ode, opts, 0.0, x->y, &s, x->err, x->errlen))
-        return 3;
+        return BP_ERR_SOLVER;
     int next_break = 0, rc = 0;
     double t = 0.0, tiny = 1e-12 * x->c->t_end_s;
     bp_solver_set_stop(s, m->n_breaks ? m->breaks_s[0] : x->c->t_end_s);
