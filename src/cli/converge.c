@@ -199,7 +199,7 @@ typedef struct {
 } conv_rows;
 
 static int add_rows(conv_rows *R, const char *study, const conv_run *run, int modes,
-                    const conv_run *ref, int n_out, char outs[][32])
+                    const conv_run *ref, int n_out, const char outs[][32])
 {
     for (int q = 0; q < n_out; ++q) {
         if (R->n == R->cap) {
@@ -379,6 +379,314 @@ static int converge_main(const cli_command *cmd, int npos, char **pos, void *arg
     return rc;
 }
 
+/* The study's plan: ladders, methods, outputs and the references' settings. */
+typedef struct {
+    double rtols[MAX_LADDER], ref_rtol, ref_atol;
+    int n_rtol, n_meth, n_sol, n_modes, n_out, linear;
+    char methods[4][32], solvers[4][32], outs[MAX_OUTPUTS][32], first_solver[32];
+    int modes_list[MAX_LADDER];
+    const char *modes_key;
+} conv_plan;
+
+/* Parse --rtol, --methods and --solvers into P; returns 0 or CLI_EXIT_BADINPUT. */
+static int parse_ladders(const conv_args *a, conv_plan *P)
+{
+    P->n_rtol = parse_rtols(a->rtol_spec, P->rtols, MAX_LADDER);
+    if (P->n_rtol < 1) {
+        fprintf(stderr, "bpsim converge: --rtol %s: expected a:b:n (n rtols from a to b, "
+                "geometric) or a list, every rtol in [1e-14, 1], at most %d\n", a->rtol_spec,
+                MAX_LADDER);
+        return CLI_EXIT_BADINPUT;
+    }
+    int n_meth = split_list(a->methods, P->methods, 4);
+    int n_sol = split_list(a->solvers, P->solvers, 4);
+    for (int i = 0; i < n_meth; ++i)
+        if (strcmp(P->methods[i], "bdf") && strcmp(P->methods[i], "adams") &&
+            strcmp(P->methods[i], "erk"))
+            n_meth = -1;
+    for (int i = 0; i < n_sol; ++i)
+        if (strcmp(P->solvers[i], "dense") && strcmp(P->solvers[i], "klu") &&
+            strcmp(P->solvers[i], "auto"))
+            n_sol = -1;
+    if (n_meth < 1 || n_sol < 1) {
+        fprintf(stderr, "bpsim converge: --methods takes bdf,adams,erk and --solvers "
+                "dense,klu,auto (the exact closed form is the reference, not a ladder method)\n");
+        return CLI_EXIT_BADINPUT;
+    }
+    P->n_meth = n_meth;
+    P->n_sol = n_sol;
+    return 0;
+}
+
+/* Parse --modes-key (default by model) and --modes into P; returns 0 or CLI_EXIT_BADINPUT. */
+static int parse_modes(const conv_args *a, const bp_case *c, conv_plan *P)
+{
+    P->modes_key = a->modes_key ? a->modes_key
+                 : c->type == BP_MODEL_CABLE ? "cable.modes"
+                 : c->type == BP_MODEL_AXIAL ? "axial.modes" : "model.flex_modes";
+    if (!is_modes_key(P->modes_key)) {
+        fprintf(stderr, "bpsim converge: --modes-key %s: not a mode-count key (allowed: "
+                "model.flex_modes, cable.modes, axial.modes)\n", P->modes_key);
+        return CLI_EXIT_BADINPUT;
+    }
+    P->n_modes = 0;
+    if (!a->modes) return 0;
+    char modes_txt[MAX_LADDER][32];
+    int n_modes = split_list(a->modes, modes_txt, MAX_LADDER);
+    for (int i = 0; i < n_modes; ++i) {
+        char *end;
+        long v = strtol(modes_txt[i], &end, 10);
+        if (*end || v < 1 || v > 5000) n_modes = -1;
+        else P->modes_list[i] = (int)v;
+    }
+    if (n_modes < 2) {
+        fprintf(stderr, "bpsim converge: --modes %s: expected a list of at least two mode "
+                "counts, e.g. 2,4,8,16\n", a->modes);
+        return CLI_EXIT_BADINPUT;
+    }
+    P->n_modes = n_modes;
+    return 0;
+}
+
+/* Run the rtol ladder's reference into *ref (exact for the linear model, falling back to
+ * BDF; clears P->linear on the fallback) and describe it in ref_text; returns 0 or the
+ * exit status (the error printed). */
+static int run_reference(const conv_args *a, const bp_case *c, conv_plan *P, conv_run *ref,
+                         char *ref_text, size_t text_len)
+{
+    memset(ref, 0, sizeof *ref);
+    if (P->linear) {
+        snprintf(ref->method, sizeof ref->method, "exact");
+        snprintf(ref->solver, sizeof ref->solver, "none");
+        ref->rtol = c->rtol;
+        ref->atol = NAN;
+        do_run(a, ref, P->modes_key);
+        snprintf(ref_text, text_len, "the exact closed form (solver.method = exact, "
+                 "%d modes)", c->flex_modes);
+        if (ref->rc == CLI_EXIT_SOLVER) {
+            fprintf(stderr, "bpsim converge: no closed form for this case (%s); using BDF at "
+                    "rtol %g instead\n", ref->err, P->ref_rtol);
+            run_free(ref);
+            P->linear = 0;
+        }
+    }
+    if (!P->linear) {
+        snprintf(ref->method, sizeof ref->method, "bdf");
+        snprintf(ref->solver, sizeof ref->solver, "%s", P->first_solver);
+        ref->rtol = P->ref_rtol;
+        ref->atol = P->ref_atol;
+        do_run(a, ref, P->modes_key);
+        snprintf(ref_text, text_len, "BDF + %s at rtol = %g, atol = %g (the case's "
+                 "modes), tighter than every ladder run", P->first_solver, P->ref_rtol,
+                 P->ref_atol);
+    }
+    if (ref->rc) {
+        fprintf(stderr, "bpsim converge: the reference run failed: %s\n", ref->err);
+        run_free(ref);
+        return ref->rc == CLI_EXIT_BADINPUT || ref->rc == CLI_EXIT_NOMEM ? ref->rc
+                                                                         : CLI_EXIT_SOLVER;
+    }
+    return 0;
+}
+
+/* Choose the compared outputs (--outputs, or the preferred columns the reference has);
+ * returns 0 or CLI_EXIT_BADINPUT (the error printed). */
+static int pick_outputs(const conv_args *a, const bp_case *c, const conv_run *ref,
+                        conv_plan *P)
+{
+    P->n_out = 0;
+    if (a->outputs) {
+        P->n_out = split_list(a->outputs, P->outs, MAX_OUTPUTS);
+        for (int q = 0; q < P->n_out; ++q)
+            if (find_col(&ref->r.history, P->outs[q]) <= 0) {
+                fprintf(stderr, "bpsim converge: --outputs: the %s model has no history column "
+                        "%s (see README, Outputs)\n", bp_model_name(c->type), P->outs[q]);
+                return CLI_EXIT_BADINPUT;
+            }
+    } else {
+        static const char *const pref[] = {"wL_m", "phi_rad", "Q_N", "dTc_pivot_N", "Tb_tip_N"};
+        for (size_t q = 0; q < sizeof pref / sizeof pref[0]; ++q)
+            if (find_col(&ref->r.history, pref[q]) > 0)
+                snprintf(P->outs[P->n_out++], sizeof P->outs[0], "%s", pref[q]);
+    }
+    if (P->n_out < 1) {
+        fprintf(stderr, "bpsim converge: give --outputs (history columns to compare)\n");
+        return CLI_EXIT_BADINPUT;
+    }
+    return 0;
+}
+
+/* The table's heading: case, outputs, grid, reference and atol policy. */
+static void print_heading(textbuf *T, const conv_args *a, const bp_case *c,
+                          const conv_plan *P, const char *ref_text)
+{
+    tb_printf(T, "# bpsim converge %s: %s model, outputs", c->name, bp_model_name(c->type));
+    for (int q = 0; q < P->n_out; ++q) tb_printf(T, " %s", P->outs[q]);
+    tb_printf(T, "; errors on the output grid (dt = %g s, 0..%g s)\n", c->dt_s, c->t_end_s);
+    tb_printf(T, "# rtol ladder reference: %s\n", ref_text);
+    if (a->atol_scale > 0)
+        tb_printf(T, "# atol = %g * rtol in every run\n", a->atol_scale);
+    else
+        tb_printf(T, "# atol = %g (the case's) in every ladder run: it bounds the error at "
+                  "tight rtol (--atol-scale S sets atol = S rtol)\n", c->atol);
+}
+
+/* Run every method x solver x rtol against ref into R; returns 1 when out of memory. */
+static int run_rtol_ladder(const conv_args *a, const conv_plan *P, const conv_run *ref,
+                           conv_rows *R)
+{
+    int oom = 0;
+    for (int mth = 0; mth < P->n_meth && !oom; ++mth) {
+        /* only BDF has linear solvers to compare */
+        int no_ls = !strcmp(P->methods[mth], "adams") || !strcmp(P->methods[mth], "erk");
+        for (int s = 0; s < (no_ls ? 1 : P->n_sol) && !oom; ++s)
+            for (int k = 0; k < P->n_rtol && !oom; ++k) {
+                conv_run run;
+                memset(&run, 0, sizeof run);
+                snprintf(run.method, sizeof run.method, "%.31s", P->methods[mth]);
+                snprintf(run.solver, sizeof run.solver, "%.31s", no_ls ? "none" : P->solvers[s]);
+                run.rtol = P->rtols[k];
+                run.atol = a->atol_scale > 0 ? fmax(1e-300, a->atol_scale * P->rtols[k]) : NAN;
+                do_run(a, &run, P->modes_key);
+                oom = add_rows(R, "rtol", &run, 0, ref, P->n_out, P->outs) != 0 ||
+                      run.rc == CLI_EXIT_NOMEM;
+                run_free(&run);
+            }
+    }
+    return oom;
+}
+
+/* Run the modes ladder against the run with the most modes into R, its reference and a
+ * failed reference noted in T; returns 1 when out of memory. */
+static int run_modes_ladder(const conv_args *a, const bp_case *c, const conv_plan *P,
+                            conv_rows *R, textbuf *T)
+{
+    char mref_text[512] = "";
+    int mmax = P->modes_list[0];
+    for (int i = 1; i < P->n_modes; ++i)
+        mmax = P->modes_list[i] > mmax ? P->modes_list[i] : mmax;
+    conv_run mref;
+    memset(&mref, 0, sizeof mref);
+    int use_exact = c->type == BP_MODEL_LINEAR && P->linear;
+    snprintf(mref.method, sizeof mref.method, "%s", use_exact ? "exact" : "bdf");
+    snprintf(mref.solver, sizeof mref.solver, "%s", use_exact ? "none" : P->first_solver);
+    mref.rtol = use_exact ? c->rtol : P->ref_rtol;
+    mref.atol = use_exact ? NAN : P->ref_atol;
+    mref.modes = mmax;
+    do_run(a, &mref, P->modes_key);
+    if (use_exact)
+        snprintf(mref_text, sizeof mref_text, "the exact closed form with %d modes (%s); "
+                 "each count by the closed form", mmax, P->modes_key);
+    else
+        snprintf(mref_text, sizeof mref_text, "BDF + %s at rtol = %g with %d modes (%s); "
+                 "each count with the same settings", P->first_solver, P->ref_rtol, mmax,
+                 P->modes_key);
+    tb_printf(T, "# modes ladder reference: %s\n", mref_text);
+    int oom = mref.rc == CLI_EXIT_NOMEM;
+    if (mref.rc) {
+        tb_printf(T, "# modes ladder skipped: its reference failed: %s\n", mref.err);
+    } else {
+        for (int i = 0; i < P->n_modes && !oom; ++i) {
+            conv_run run = mref;
+            memset(&run.r, 0, sizeof run.r);
+            run.have = 0;
+            run.modes = P->modes_list[i];
+            do_run(a, &run, P->modes_key);
+            oom = add_rows(R, "modes", &run, P->modes_list[i], &mref, P->n_out, P->outs) != 0 ||
+                  run.rc == CLI_EXIT_NOMEM;
+            run_free(&run);
+        }
+    }
+    run_free(&mref);
+    return oom;
+}
+
+/* Append the rows of R to the table T. */
+static void print_rows(textbuf *T, const conv_rows *R)
+{
+    tb_printf(T, "%-6s %-6s %-6s %9s %6s %-12s %12s %12s %11s %9s %9s %9s %7s  %s\n", "study",
+              "method", "solver", "rtol", "modes", "output", "err_max_abs", "err_rms",
+              "err_max_rel", "wall_s", "steps", "rhs", "jac", "status");
+    for (int i = 0; i < R->n; ++i) {
+        const conv_row *w = &R->rows[i];
+        tb_printf(T, "%-6s %-6s %-6s %9.3g %6d %-12s %12.4g %12.4g %11.3g %9.4f %9ld %9ld %7ld  "
+                  "%.120s\n", w->study, w->method, w->solver, w->rtol, w->modes, w->output,
+                  w->err_max, w->err_rms, w->err_rel, w->wall_s, w->steps, w->rhs, w->jac,
+                  w->status);
+    }
+}
+
+/* Do rows a and b belong to the same series (study, method, solver, output)? */
+static int same_series(const conv_row *a, const conv_row *b)
+{
+    return !strcmp(a->study, b->study) && !strcmp(a->method, b->method) &&
+           !strcmp(a->solver, b->solver) && !strcmp(a->output, b->output);
+}
+
+/* Fit the observed slope of every series of R into S (CSV) and T (table). */
+static void print_slopes(textbuf *S, textbuf *T, const conv_rows *R)
+{
+    tb_printf(S, "study,method,linear_solver,output,slope,points_fitted\n");
+    tb_printf(T, "# observed slopes d log10(err_max_abs) / d log10(x):\n");
+    for (int i = 0; i < R->n; ++i) {
+        const conv_row *w = &R->rows[i];
+        int first = 1;   /* first row of its series? */
+        for (int j = 0; j < i && first; ++j)
+            if (same_series(&R->rows[j], w)) first = 0;
+        if (!first) continue;
+        double x[MAX_LADDER], y[MAX_LADDER];
+        int n = 0, fitted = 0;
+        for (int j = i; j < R->n && n < MAX_LADDER; ++j) {
+            const conv_row *u = &R->rows[j];
+            if (!same_series(u, w)) continue;
+            x[n] = !strcmp(u->study, "rtol") ? u->rtol : u->modes;
+            y[n] = u->err_max;
+            if (x[n] > 0 && y[n] > 0 && isfinite(y[n])) ++fitted;
+            ++n;
+        }
+        double slope = bp_converge_slope(n, x, y);
+        char sl[32];
+        fmt_num(sl, sizeof sl, slope, 4);
+        tb_printf(S, "%s,%s,%s,%s,%s,%d\n", w->study, w->method, w->solver, w->output, sl,
+                  fitted);
+        tb_printf(T, "#   %-5s %-6s %-6s %-12s vs %-5s: %7.3f  (%d %s)\n", w->study,
+                  w->method, w->solver, w->output, !strcmp(w->study, "rtol") ? "rtol" : "modes",
+                  slope, fitted, CLI_PL(fitted, "point"));
+    }
+}
+
+/* Print the table, write the study into its directory, report and plot; returns 0 or the
+ * exit status. */
+static int finish_study(const conv_args *a, const bp_case *c, const conv_rows *R, int n_out,
+                        const textbuf *T, const textbuf *S)
+{
+    char dflt[sizeof c->name + 16];
+    snprintf(dflt, sizeof dflt, "out/%s-converge", c->name);
+    const char *dir = a->out_dir ? a->out_dir : dflt;   /* any length: never truncated */
+    int rc = 0;
+    if (T->bad || S->bad) {
+        rc = cli_nomem("converge");
+    } else {
+        fputs(T->s, stdout);
+        fflush(stdout);
+        rc = write_outputs(dir, R, S->s, T->s);
+    }
+    if (!rc) {
+        int n_runs = R->n / (n_out ? n_out : 1);
+        printf("bpsim: converge %s: %d %s -> %s/converge.csv", c->name, n_runs,
+               CLI_PL(n_runs, "run"), dir);
+        int plot = a->no_plot ? 1 : run_plot(dir);
+        if (!plot)
+            printf(", %s/work_precision.png", dir);
+        else if (plot == -1)
+            fprintf(stderr, "bpsim converge: the work-precision plot was not made (needs gnuplot:"
+                    " make deps; then sh scripts/plot-converge.sh %s)\n", dir);
+        printf("\n");
+    }
+    return rc;
+}
+
+/* The study: options, reference, ladders, table, slopes, outputs; returns the exit status. */
 static int converge_study(conv_args a)
 {
     bp_case c;
@@ -388,260 +696,42 @@ static int converge_study(conv_args a)
         bp_case_error_print(&ce, stderr);
         return CLI_EXIT_BADINPUT;
     }
-    double rtols[MAX_LADDER];
-    int n_rtol = parse_rtols(a.rtol_spec, rtols, MAX_LADDER);
-    if (n_rtol < 1) {
-        fprintf(stderr, "bpsim converge: --rtol %s: expected a:b:n (n rtols from a to b, "
-                "geometric) or a list, every rtol in [1e-14, 1], at most %d\n", a.rtol_spec,
-                MAX_LADDER);
-        return CLI_EXIT_BADINPUT;
-    }
-    char methods[4][32], solvers[4][32], outs[MAX_OUTPUTS][32], modes_txt[MAX_LADDER][32];
-    int n_meth = split_list(a.methods, methods, 4), n_sol = split_list(a.solvers, solvers, 4);
-    for (int i = 0; i < n_meth; ++i)
-        if (strcmp(methods[i], "bdf") && strcmp(methods[i], "adams") && strcmp(methods[i], "erk"))
-            n_meth = -1;
-    for (int i = 0; i < n_sol; ++i)
-        if (strcmp(solvers[i], "dense") && strcmp(solvers[i], "klu") && strcmp(solvers[i], "auto"))
-            n_sol = -1;
-    if (n_meth < 1 || n_sol < 1) {
-        fprintf(stderr, "bpsim converge: --methods takes bdf,adams,erk and --solvers "
-                "dense,klu,auto (the exact closed form is the reference, not a ladder method)\n");
-        return CLI_EXIT_BADINPUT;
-    }
-    const char *modes_key = a.modes_key ? a.modes_key
-                          : c.type == BP_MODEL_CABLE ? "cable.modes"
-                          : c.type == BP_MODEL_AXIAL ? "axial.modes" : "model.flex_modes";
-    if (!is_modes_key(modes_key)) {
-        fprintf(stderr, "bpsim converge: --modes-key %s: not a mode-count key (allowed: "
-                "model.flex_modes, cable.modes, axial.modes)\n", modes_key);
-        return CLI_EXIT_BADINPUT;
-    }
-    int modes_list[MAX_LADDER], n_modes = 0;
-    if (a.modes) {
-        n_modes = split_list(a.modes, modes_txt, MAX_LADDER);
-        for (int i = 0; i < n_modes; ++i) {
-            char *end;
-            long v = strtol(modes_txt[i], &end, 10);
-            if (*end || v < 1 || v > 5000) n_modes = -1;
-            else modes_list[i] = (int)v;
-        }
-        if (n_modes < 2) {
-            fprintf(stderr, "bpsim converge: --modes %s: expected a list of at least two mode "
-                    "counts, e.g. 2,4,8,16\n", a.modes);
-            return CLI_EXIT_BADINPUT;
-        }
-    }
-    int linear = c.type == BP_MODEL_LINEAR;
-    double rmin = rtols[0];
-    for (int i = 1; i < n_rtol; ++i) rmin = fmin(rmin, rtols[i]);
-    double ref_rtol = fmax(1e-14, rmin / 100);
-    double ref_atol = a.atol_scale > 0 ? fmax(1e-300, a.atol_scale * ref_rtol) : c.atol / 100;
-    char first_solver[32];
-    snprintf(first_solver, sizeof first_solver, "%s", solvers[0]);
+    conv_plan P;
+    memset(&P, 0, sizeof P);
+    int rc = parse_ladders(&a, &P);
+    if (!rc) rc = parse_modes(&a, &c, &P);
+    if (rc) return rc;
+    P.linear = c.type == BP_MODEL_LINEAR;
+    double rmin = P.rtols[0];
+    for (int i = 1; i < P.n_rtol; ++i) rmin = fmin(rmin, P.rtols[i]);
+    P.ref_rtol = fmax(1e-14, rmin / 100);
+    P.ref_atol = a.atol_scale > 0 ? fmax(1e-300, a.atol_scale * P.ref_rtol) : c.atol / 100;
+    snprintf(P.first_solver, sizeof P.first_solver, "%s", P.solvers[0]);
 
-    /* the rtol ladder's reference */
     conv_run ref;
-    memset(&ref, 0, sizeof ref);
     char ref_text[512];
-    if (linear) {
-        snprintf(ref.method, sizeof ref.method, "exact");
-        snprintf(ref.solver, sizeof ref.solver, "none");
-        ref.rtol = c.rtol;
-        ref.atol = NAN;
-        do_run(&a, &ref, modes_key);
-        snprintf(ref_text, sizeof ref_text, "the exact closed form (solver.method = exact, "
-                 "%d modes)", c.flex_modes);
-        if (ref.rc == CLI_EXIT_SOLVER) {
-            fprintf(stderr, "bpsim converge: no closed form for this case (%s); using BDF at "
-                    "rtol %g instead\n", ref.err, ref_rtol);
-            run_free(&ref);
-            linear = 0;
-        }
-    }
-    if (!linear) {
-        snprintf(ref.method, sizeof ref.method, "bdf");
-        snprintf(ref.solver, sizeof ref.solver, "%s", first_solver);
-        ref.rtol = ref_rtol;
-        ref.atol = ref_atol;
-        do_run(&a, &ref, modes_key);
-        snprintf(ref_text, sizeof ref_text, "BDF + %s at rtol = %g, atol = %g (the case's "
-                 "modes), tighter than every ladder run", first_solver, ref_rtol, ref_atol);
-    }
-    if (ref.rc) {
-        fprintf(stderr, "bpsim converge: the reference run failed: %s\n", ref.err);
+    rc = run_reference(&a, &c, &P, &ref, ref_text, sizeof ref_text);
+    if (rc) return rc;
+    rc = pick_outputs(&a, &c, &ref, &P);
+    if (rc) {
         run_free(&ref);
-        return ref.rc == CLI_EXIT_BADINPUT || ref.rc == CLI_EXIT_NOMEM ? ref.rc : CLI_EXIT_SOLVER;
+        return rc;
     }
-    int n_out = 0;
-    if (a.outputs) {
-        n_out = split_list(a.outputs, outs, MAX_OUTPUTS);
-        for (int q = 0; q < n_out; ++q)
-            if (find_col(&ref.r.history, outs[q]) <= 0) {
-                fprintf(stderr, "bpsim converge: --outputs: the %s model has no history column "
-                        "%s (see README, Outputs)\n", bp_model_name(c.type), outs[q]);
-                run_free(&ref);
-                return CLI_EXIT_BADINPUT;
-            }
-    } else {
-        static const char *const pref[] = {"wL_m", "phi_rad", "Q_N", "dTc_pivot_N", "Tb_tip_N"};
-        for (size_t q = 0; q < sizeof pref / sizeof pref[0]; ++q)
-            if (find_col(&ref.r.history, pref[q]) > 0)
-                snprintf(outs[n_out++], sizeof outs[0], "%s", pref[q]);
-    }
-    if (n_out < 1) {
-        fprintf(stderr, "bpsim converge: give --outputs (history columns to compare)\n");
-        run_free(&ref);
-        return CLI_EXIT_BADINPUT;
-    }
-
     conv_rows R = {0};
     textbuf T = {0};
-    tb_printf(&T, "# bpsim converge %s: %s model, outputs", c.name, bp_model_name(c.type));
-    for (int q = 0; q < n_out; ++q) tb_printf(&T, " %s", outs[q]);
-    tb_printf(&T, "; errors on the output grid (dt = %g s, 0..%g s)\n", c.dt_s, c.t_end_s);
-    tb_printf(&T, "# rtol ladder reference: %s\n", ref_text);
-    if (a.atol_scale > 0)
-        tb_printf(&T, "# atol = %g * rtol in every run\n", a.atol_scale);
-    else
-        tb_printf(&T, "# atol = %g (the case's) in every ladder run: it bounds the error at "
-                  "tight rtol (--atol-scale S sets atol = S rtol)\n", c.atol);
-
-    /* the rtol ladder */
-    int oom = 0;
-    for (int mth = 0; mth < n_meth && !oom; ++mth) {
-        /* only BDF has linear solvers to compare */
-        int no_ls = !strcmp(methods[mth], "adams") || !strcmp(methods[mth], "erk");
-        for (int s = 0; s < (no_ls ? 1 : n_sol) && !oom; ++s)
-            for (int k = 0; k < n_rtol && !oom; ++k) {
-                conv_run run;
-                memset(&run, 0, sizeof run);
-                snprintf(run.method, sizeof run.method, "%.31s", methods[mth]);
-                snprintf(run.solver, sizeof run.solver, "%.31s", no_ls ? "none" : solvers[s]);
-                run.rtol = rtols[k];
-                run.atol = a.atol_scale > 0 ? fmax(1e-300, a.atol_scale * rtols[k]) : NAN;
-                do_run(&a, &run, modes_key);
-                oom = add_rows(&R, "rtol", &run, 0, &ref, n_out, outs) != 0 ||
-                      run.rc == CLI_EXIT_NOMEM;
-                run_free(&run);
-            }
-    }
+    print_heading(&T, &a, &c, &P, ref_text);
+    int oom = run_rtol_ladder(&a, &P, &ref, &R);
     run_free(&ref);
-
-    /* the modes ladder */
-    char mref_text[512] = "";
-    if (n_modes && !oom) {
-        int mmax = modes_list[0];
-        for (int i = 1; i < n_modes; ++i) mmax = modes_list[i] > mmax ? modes_list[i] : mmax;
-        conv_run mref;
-        memset(&mref, 0, sizeof mref);
-        int use_exact = c.type == BP_MODEL_LINEAR && linear;
-        snprintf(mref.method, sizeof mref.method, "%s", use_exact ? "exact" : "bdf");
-        snprintf(mref.solver, sizeof mref.solver, "%s", use_exact ? "none" : first_solver);
-        mref.rtol = use_exact ? c.rtol : ref_rtol;
-        mref.atol = use_exact ? NAN : ref_atol;
-        mref.modes = mmax;
-        do_run(&a, &mref, modes_key);
-        if (use_exact)
-            snprintf(mref_text, sizeof mref_text, "the exact closed form with %d modes (%s); "
-                     "each count by the closed form", mmax, modes_key);
-        else
-            snprintf(mref_text, sizeof mref_text, "BDF + %s at rtol = %g with %d modes (%s); "
-                     "each count with the same settings", first_solver, ref_rtol, mmax,
-                     modes_key);
-        tb_printf(&T, "# modes ladder reference: %s\n", mref_text);
-        oom = mref.rc == CLI_EXIT_NOMEM;
-        if (mref.rc) {
-            tb_printf(&T, "# modes ladder skipped: its reference failed: %s\n", mref.err);
-        } else {
-            for (int i = 0; i < n_modes && !oom; ++i) {
-                conv_run run = mref;
-                memset(&run.r, 0, sizeof run.r);
-                run.have = 0;
-                run.modes = modes_list[i];
-                do_run(&a, &run, modes_key);
-                oom = add_rows(&R, "modes", &run, modes_list[i], &mref, n_out, outs) != 0 ||
-                      run.rc == CLI_EXIT_NOMEM;
-                run_free(&run);
-            }
-        }
-        run_free(&mref);
-    }
+    if (P.n_modes && !oom) oom = run_modes_ladder(&a, &c, &P, &R, &T);
     if (oom || T.bad) {
         free(R.rows);
         free(T.s);
         return cli_nomem("converge");
     }
-
-    /* the table */
-    tb_printf(&T, "%-6s %-6s %-6s %9s %6s %-12s %12s %12s %11s %9s %9s %9s %7s  %s\n", "study",
-              "method", "solver", "rtol", "modes", "output", "err_max_abs", "err_rms",
-              "err_max_rel", "wall_s", "steps", "rhs", "jac", "status");
-    for (int i = 0; i < R.n; ++i) {
-        const conv_row *w = &R.rows[i];
-        tb_printf(&T, "%-6s %-6s %-6s %9.3g %6d %-12s %12.4g %12.4g %11.3g %9.4f %9ld %9ld %7ld  "
-                  "%.120s\n", w->study, w->method, w->solver, w->rtol, w->modes, w->output,
-                  w->err_max, w->err_rms, w->err_rel, w->wall_s, w->steps, w->rhs, w->jac,
-                  w->status);
-    }
-    /* slopes */
+    print_rows(&T, &R);
     textbuf S = {0};
-    tb_printf(&S, "study,method,linear_solver,output,slope,points_fitted\n");
-    tb_printf(&T, "# observed slopes d log10(err_max_abs) / d log10(x):\n");
-    for (int i = 0; i < R.n; ++i) {
-        const conv_row *w = &R.rows[i];
-        int first = 1;   /* first row of its series? */
-        for (int j = 0; j < i && first; ++j) {
-            const conv_row *u = &R.rows[j];
-            if (!strcmp(u->study, w->study) && !strcmp(u->method, w->method) &&
-                !strcmp(u->solver, w->solver) && !strcmp(u->output, w->output))
-                first = 0;
-        }
-        if (!first) continue;
-        double x[MAX_LADDER], y[MAX_LADDER];
-        int n = 0, fitted = 0;
-        for (int j = i; j < R.n && n < MAX_LADDER; ++j) {
-            const conv_row *u = &R.rows[j];
-            if (strcmp(u->study, w->study) || strcmp(u->method, w->method) ||
-                strcmp(u->solver, w->solver) || strcmp(u->output, w->output))
-                continue;
-            x[n] = !strcmp(u->study, "rtol") ? u->rtol : u->modes;
-            y[n] = u->err_max;
-            if (x[n] > 0 && y[n] > 0 && isfinite(y[n])) ++fitted;
-            ++n;
-        }
-        double slope = bp_converge_slope(n, x, y);
-        char sl[32];
-        fmt_num(sl, sizeof sl, slope, 4);
-        tb_printf(&S, "%s,%s,%s,%s,%s,%d\n", w->study, w->method, w->solver, w->output, sl,
-                  fitted);
-        tb_printf(&T, "#   %-5s %-6s %-6s %-12s vs %-5s: %7.3f  (%d %s)\n", w->study,
-                  w->method, w->solver, w->output, !strcmp(w->study, "rtol") ? "rtol" : "modes",
-                  slope, fitted, CLI_PL(fitted, "point"));
-    }
-    char dflt[sizeof c.name + 16];
-    snprintf(dflt, sizeof dflt, "out/%s-converge", c.name);
-    const char *dir = a.out_dir ? a.out_dir : dflt;   /* any length: never truncated */
-    int rc = 0;
-    if (T.bad || S.bad) {
-        rc = cli_nomem("converge");
-    } else {
-        fputs(T.s, stdout);
-        fflush(stdout);
-        rc = write_outputs(dir, &R, S.s, T.s);
-    }
-    if (!rc) {
-        int n_runs = R.n / (n_out ? n_out : 1);
-        printf("bpsim: converge %s: %d %s -> %s/converge.csv", c.name, n_runs,
-               CLI_PL(n_runs, "run"), dir);
-        int plot = a.no_plot ? 1 : run_plot(dir);
-        if (!plot)
-            printf(", %s/work_precision.png", dir);
-        else if (plot == -1)
-            fprintf(stderr, "bpsim converge: the work-precision plot was not made (needs gnuplot:"
-                    " make deps; then sh scripts/plot-converge.sh %s)\n", dir);
-        printf("\n");
-    }
+    print_slopes(&S, &T, &R);
+    rc = finish_study(&a, &c, &R, P.n_out, &T, &S);
     free(R.rows);
     free(T.s);
     free(S.s);
