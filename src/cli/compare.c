@@ -170,6 +170,127 @@ static int parse_variants(const compare_args *a, const bp_case *base, variant *v
     return 0;
 }
 
+/* Run variant x of the case base and write its history into dir/<variant>/; returns 0
+ * (x->ok, or x->err given and reported; *nomem set when out of memory) or CLI_EXIT_IO
+ * (the error printed). */
+static int run_variant(const bp_case *base, variant *x, const char *dir, int *nomem)
+{
+    bp_case c = *base;
+    c.type = x->type;
+    c.delay_s = x->delay_s;
+    if (c.type == BP_MODEL_LINEAR && c.method == BP_METHOD_EXACT)
+        c.method = BP_METHOD_BDF;
+    bp_case_error e;
+    if (bp_case_validate(&c, 0, &e)) {
+        /* e.g. a case without [cable] for the delayed and coupled variants: the variant
+         * is reported as failed, never silently left out */
+        if (e.key[0])
+            snprintf(x->err, sizeof x->err, "%.100s = %.60s: %.300s", e.key, e.value,
+                     e.message);
+        else
+            snprintf(x->err, sizeof x->err, "%s", e.message);
+        fprintf(stderr, "bpsim compare: %-20s %s\n", x->name, x->err);
+        return 0;
+    }
+    bp_model *m = NULL;
+    int rc = bp_model_create(&c, &m, x->err, sizeof x->err);
+    if (!rc)
+        rc = bp_run(&c, m, &x->r, x->err, sizeof x->err);
+    if (!rc) {
+        char werr[1024];
+        if (bp_run_write_in(&c, m, &x->r, dir, x->name, werr, sizeof werr)) {
+            fprintf(stderr, "bpsim compare: %s\n", werr);
+            bp_model_free(m);
+            return CLI_EXIT_IO;
+        }
+        x->ok = 1;
+    } else if (rc < 0) {
+        snprintf(x->err, sizeof x->err, "out of memory");
+        *nomem = 1;
+    }
+    bp_model_free(m);
+    fprintf(stderr, "bpsim compare: %-20s %s\n", x->name, x->ok ? "ok" : x->err);
+    return 0;
+}
+
+/* The RMS and maximum of column ci of x minus column cr of ref, row by row. */
+static void diff_vs_ref(const variant *x, int ci, const variant *ref, int cr, double *rms,
+                        double *mx)
+{
+    double s2 = 0.0;
+    *mx = 0.0;
+    for (long k = 0; k < x->r.history.nrows; ++k) {
+        double d = bp_table_at(&x->r.history, k, ci) - bp_table_at(&ref->r.history, k, cr);
+        s2 += d * d;
+        *mx = fmax(*mx, fabs(d));
+    }
+    *rms = sqrt(s2 / x->r.history.nrows);
+}
+
+/* Write the rows of variant x (one per quantity it has, or one "failed") into txt and the
+ * stdout table. */
+static void write_variant_rows(FILE *txt, const variant *x, const variant *ref)
+{
+    if (!x->ok) {
+        fprintf(txt, "%s,%s,%g,,,,,,,%s,,,,,\"failed: %s\"\n", x->name,
+                bp_model_name(x->type), x->delay_s, ref->name, x->err);
+        return;
+    }
+    for (size_t q = 0; q < N_Q; ++q) {
+        int ci = col_index(&x->r.history, quantities[q].col);
+        if (ci < 0)
+            continue;
+        double pk, tp;
+        bp_run_peak(&x->r.history, ci, &pk, &tp);
+        double rms = NAN, mx = NAN;
+        int cr = ref->ok ? col_index(&ref->r.history, quantities[q].col) : -1;
+        if (cr >= 0 && ref->r.history.nrows == x->r.history.nrows)
+            diff_vs_ref(x, ci, ref, cr, &rms, &mx);
+        const bp_solver_stats *st = &x->r.stats;
+        fprintf(txt, "%s,%s,%g,%s,%s,%.10g,%.10g,%.10g,%.10g,%s,%ld,%ld,%ld,%.6f,ok\n",
+                x->name, bp_model_name(x->type), x->delay_s, quantities[q].label,
+                quantities[q].unit, pk, tp, rms, mx, ref->name, st->steps, st->rhs_evals,
+                st->jac_evals, x->r.wall_s);
+        printf("%-18s %-5s %12.5g %9.3f %12.4g %12.4g %9ld %8.3f\n", x->name,
+               quantities[q].label, pk, tp, rms, mx, st->steps, x->r.wall_s);
+    }
+}
+
+/* Write dir/compare.csv and the stdout table of the nv variants against v[ref], then the
+ * summary line; returns 0 or CLI_EXIT_IO (the error printed). */
+static int write_compare(const bp_case *base, const variant *v, int nv, int ref,
+                         const char *dir, int failures)
+{
+    FILE *txt = NULL;
+    bp_outset o;
+    char err[1024];
+    if (bp_outset_open(&o, dir, NULL, err, sizeof err) ||
+        !(txt = bp_outset_file(&o, "compare.csv", err, sizeof err))) {
+        bp_outset_abort(&o);
+        fprintf(stderr, "bpsim compare: %s\n", err);
+        return CLI_EXIT_IO;
+    }
+    fprintf(txt, "variant,model,delay_s,quantity,unit,peak_abs,t_peak_s,rms_diff_vs_ref,"
+            "max_diff_vs_ref,reference,steps,rhs_evals,jac_evals,wall_s,status\n");
+    printf("# bpsim compare %s: reference = %s (differences on the common %g s grid)\n",
+           base->name, v[ref].name, base->dt_s);
+    printf("%-18s %-5s %12s %9s %12s %12s %9s %8s\n", "variant", "qty", "peak", "t_peak_s",
+           "rms_diff", "max_diff", "steps", "wall_s");
+    for (int i = 0; i < nv; ++i)
+        write_variant_rows(txt, &v[i], &v[ref]);
+    if (bp_outset_commit(&o, err, sizeof err)) {   /* closes txt, reports its errors */
+        fprintf(stderr, "bpsim compare: cannot write %s/compare.csv: %s\n", dir, err);
+        return CLI_EXIT_IO;
+    }
+    if (failures)
+        printf("bpsim compare: %d %s, %d failed (see above) -> %s/compare.csv\n", nv,
+               CLI_PL(nv, "variant"), failures, dir);
+    else
+        printf("bpsim compare: %d %s -> %s/compare.csv\n", nv, CLI_PL(nv, "variant"), dir);
+    return 0;
+}
+
+/* Run every variant of the case, then write the table; returns the exit status. */
 static int compare_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
     (void)npos;
@@ -191,117 +312,17 @@ static int compare_main(const cli_command *cmd, int npos, char **pos, void *args
     char dflt[sizeof base.name + 16];
     snprintf(dflt, sizeof dflt, "out/%s-compare", base.name);
     const char *dir = out_dir ? out_dir : dflt;   /* any length: never truncated */
-    int failures = 0;
-    for (int i = 0; i < nv; ++i) {
-        bp_case c = base;
-        c.type = v[i].type;
-        c.delay_s = v[i].delay_s;
-        if (c.type == BP_MODEL_LINEAR && c.method == BP_METHOD_EXACT)
-            c.method = BP_METHOD_BDF;
-        bp_case_error e;
-        if (bp_case_validate(&c, 0, &e)) {
-            /* e.g. a case without [cable] for the delayed and coupled variants: the variant
-             * is reported as failed, never silently left out */
-            if (e.key[0])
-                snprintf(v[i].err, sizeof v[i].err, "%.100s = %.60s: %.300s", e.key, e.value,
-                         e.message);
-            else
-                snprintf(v[i].err, sizeof v[i].err, "%s", e.message);
-            ++failures;
-            fprintf(stderr, "bpsim compare: %-20s %s\n", v[i].name, v[i].err);
-            continue;
-        }
-        bp_model *m = NULL;
-        int rc = bp_model_create(&c, &m, v[i].err, sizeof v[i].err);
-        if (!rc)
-            rc = bp_run(&c, m, &v[i].r, v[i].err, sizeof v[i].err);
-        if (!rc) {
-            char werr[1024];
-            if (bp_run_write_in(&c, m, &v[i].r, dir, v[i].name, werr, sizeof werr)) {
-                fprintf(stderr, "bpsim compare: %s\n", werr);
-                bp_model_free(m);
-                for (int k = 0; k <= i; ++k) bp_run_result_free(&v[k].r);
-                free(v);
-                return CLI_EXIT_IO;
-            }
-            v[i].ok = 1;
-        } else {
-            if (rc < 0) {
-                snprintf(v[i].err, sizeof v[i].err, "out of memory");
-                nomem = 1;
-            }
-            ++failures;
-        }
-        bp_model_free(m);
-        fprintf(stderr, "bpsim compare: %-20s %s\n", v[i].name, v[i].ok ? "ok" : v[i].err);
+    int failures = 0, rc = 0;
+    for (int i = 0; i < nv && !rc; ++i) {
+        rc = run_variant(&base, &v[i], dir, &nomem);
+        failures += !rc && !v[i].ok;
     }
-    /* the table */
-    FILE *txt = NULL;
-    bp_outset o;
-    char err[1024];
-    if (bp_outset_open(&o, dir, NULL, err, sizeof err) ||
-        !(txt = bp_outset_file(&o, "compare.csv", err, sizeof err))) {
-        bp_outset_abort(&o);
-        fprintf(stderr, "bpsim compare: %s\n", err);
-        for (int i = 0; i < nv; ++i) bp_run_result_free(&v[i].r);
-        free(v);
-        return CLI_EXIT_IO;
-    }
-    fprintf(txt, "variant,model,delay_s,quantity,unit,peak_abs,t_peak_s,rms_diff_vs_ref,"
-            "max_diff_vs_ref,reference,steps,rhs_evals,jac_evals,wall_s,status\n");
-    printf("# bpsim compare %s: reference = %s (differences on the common %g s grid)\n",
-           base.name, v[ref].name, base.dt_s);
-    printf("%-18s %-5s %12s %9s %12s %12s %9s %8s\n", "variant", "qty", "peak", "t_peak_s",
-           "rms_diff", "max_diff", "steps", "wall_s");
-    for (int i = 0; i < nv; ++i) {
-        if (!v[i].ok) {
-            fprintf(txt, "%s,%s,%g,,,,,,,%s,,,,,\"failed: %s\"\n", v[i].name,
-                    bp_model_name(v[i].type), v[i].delay_s, v[ref].name, v[i].err);
-            continue;
-        }
-        for (size_t q = 0; q < N_Q; ++q) {
-            int ci = col_index(&v[i].r.history, quantities[q].col);
-            if (ci < 0)
-                continue;
-            double pk, tp;
-            bp_run_peak(&v[i].r.history, ci, &pk, &tp);
-            double rms = NAN, mx = NAN;
-            int cr = v[ref].ok ? col_index(&v[ref].r.history, quantities[q].col) : -1;
-            if (cr >= 0 && v[ref].r.history.nrows == v[i].r.history.nrows) {
-                double s2 = 0.0;
-                mx = 0.0;
-                for (long k = 0; k < v[i].r.history.nrows; ++k) {
-                    double d = bp_table_at(&v[i].r.history, k, ci) -
-                               bp_table_at(&v[ref].r.history, k, cr);
-                    s2 += d * d;
-                    mx = fmax(mx, fabs(d));
-                }
-                rms = sqrt(s2 / v[i].r.history.nrows);
-            }
-            const bp_solver_stats *st = &v[i].r.stats;
-            fprintf(txt, "%s,%s,%g,%s,%s,%.10g,%.10g,%.10g,%.10g,%s,%ld,%ld,%ld,%.6f,ok\n",
-                    v[i].name, bp_model_name(v[i].type), v[i].delay_s, quantities[q].label,
-                    quantities[q].unit, pk, tp, rms, mx, v[ref].name, st->steps, st->rhs_evals,
-                    st->jac_evals, v[i].r.wall_s);
-            printf("%-18s %-5s %12.5g %9.3f %12.4g %12.4g %9ld %8.3f\n", v[i].name,
-                   quantities[q].label, pk, tp, rms, mx, st->steps, v[i].r.wall_s);
-        }
-    }
-    if (bp_outset_commit(&o, err, sizeof err)) {   /* closes txt, reports its errors */
-        fprintf(stderr, "bpsim compare: cannot write %s/compare.csv: %s\n", dir, err);
-        failures = -1;
-    } else {
-        if (failures)
-            printf("bpsim compare: %d %s, %d failed (see above) -> %s/compare.csv\n", nv,
-                   CLI_PL(nv, "variant"), failures, dir);
-        else
-            printf("bpsim compare: %d %s -> %s/compare.csv\n", nv, CLI_PL(nv, "variant"), dir);
-    }
+    if (!rc)
+        rc = write_compare(&base, v, nv, ref, dir, failures);
     for (int i = 0; i < nv; ++i)
         bp_run_result_free(&v[i].r);
     free(v);
-    return failures < 0 ? CLI_EXIT_IO : nomem ? CLI_EXIT_NOMEM : failures ? CLI_EXIT_SOLVER
-                                                                    : CLI_EXIT_OK;
+    return rc ? rc : nomem ? CLI_EXIT_NOMEM : failures ? CLI_EXIT_SOLVER : CLI_EXIT_OK;
 }
 
 const cli_command cli_cmd_compare = {
