@@ -896,59 +896,65 @@ static int check_buckling(parse_ctx *p)
     return BP_ERR_INPUT;
 }
 
-static int validate_ctx(parse_ctx *p, int modes_only)
+/* The nondimensional form (kappa_o and mu_r without the physical set): `bpsim modes`
+ * only; returns 0 or BP_ERR_INPUT. */
+static int validate_nondim(parse_ctx *p, int modes_only)
 {
     bp_case *c = p->c;
-    bp_case_error *err = p->err;
-    const char *file = p->file;
-    char v[64];
-    int have_phys_beam = isfinite(c->EI_Nm2) || isfinite(c->length_m) ||
-                         isfinite(c->mass_per_length_kg_m);
-    /* nondimensional form: kappa_o and mu_r without the physical set (modes only) */
-    if (!have_phys_beam && isfinite(c->kappa_o)) {
-        if (!modes_only) {
-            set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
-                    "the nondimensional form (kappa_o, mu_r without EI_Nm2, length_m, "
-                    "mass_per_length_kg_m) is only accepted by `bpsim modes`%s", "");
-            return BP_ERR_INPUT;
-        }
-        if (!isfinite(c->mu_r) && c->enabled) {
-            set_err(err, file, 0, "beam.mu_r", "",
-                    "missing required key (with beam.kappa_o in place of the physical "
-                    "properties, beam.mu_r is needed too)%s", "");
-            return BP_ERR_INPUT;
-        }
-        c->nondimensional = 1;
-        if (!c->enabled) c->mu_r = INFINITY;
-        return check_buckling(p);
+    if (!modes_only) {
+        set_err(p->err, p->file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
+                "the nondimensional form (kappa_o, mu_r without EI_Nm2, length_m, "
+                "mass_per_length_kg_m) is only accepted by `bpsim modes`%s", "");
+        return BP_ERR_INPUT;
     }
-    c->nondimensional = 0;
+    if (!isfinite(c->mu_r) && c->enabled) {
+        set_err(p->err, p->file, 0, "beam.mu_r", "",
+                "missing required key (with beam.kappa_o in place of the physical "
+                "properties, beam.mu_r is needed too)%s", "");
+        return BP_ERR_INPUT;
+    }
+    c->nondimensional = 1;
+    if (!c->enabled) c->mu_r = INFINITY;
+    return check_buckling(p);
+}
+
+/* The physical keys the model needs, from req[first_req] on (the cable model needs no
+ * beam, the axial model no bending stiffness), and the pendulum's mass or mu_r; returns
+ * 0 or BP_ERR_INPUT. */
+static int validate_required(parse_ctx *p, size_t first_req)
+{
+    bp_case *c = p->c;
     struct { const char *s, *k; double val; } req[] = {
         {"beam", "EI_Nm2", c->EI_Nm2},
         {"beam", "length_m", c->length_m},
         {"beam", "mass_per_length_kg_m", c->mass_per_length_kg_m},
         {"pendulum", "length_m", c->cable_length_m},
     };
-    /* the cable model needs no beam; the axial model no bending stiffness */
-    size_t first_req = c->type == BP_MODEL_CABLE ? 3 : c->type == BP_MODEL_AXIAL ? 1 : 0;
     for (size_t i = first_req; i < sizeof req / sizeof req[0]; ++i)
         if (!isfinite(req[i].val) && !(i == 0 && isfinite(c->kappa_o))) {
             char full[128];
             snprintf(full, sizeof full, "%s.%s", req[i].s, req[i].k);
-            set_err(err, file, 0, full, "",
+            set_err(p->err, p->file, 0, full, "",
                     "missing required key in [%s]", req[i].s);
             return BP_ERR_INPUT;
         }
     if (c->enabled && !isfinite(c->mass_kg) && !isfinite(c->mu_r)) {
-        set_err(err, file, 0, "pendulum.mass_kg", "",
+        set_err(p->err, p->file, 0, "pendulum.mass_kg", "",
                 "missing required key in [pendulum] (or give beam.mu_r)%s", "");
         return BP_ERR_INPUT;
     }
-    /* derived keys: kappa_o sets EI with the rest fixed; mu_r sets mp */
+    return 0;
+}
+
+/* The derived keys: kappa_o sets EI with the rest fixed, mu_r sets mp; each refused
+ * beside the key it derives; returns 0 or BP_ERR_INPUT. */
+static int derive_keys(parse_ctx *p)
+{
+    bp_case *c = p->c;
     if (isfinite(c->kappa_o)) {
         double w = bp_case_omega_o(c);
         if (isfinite(c->EI_Nm2) && line_of(p, "beam", "EI_Nm2") && line_of(p, "beam", "kappa_o")) {
-            set_err(err, file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
+            set_err(p->err, p->file, line_of(p, "beam", "kappa_o"), "beam.kappa_o", "",
                     "give either beam.EI_Nm2 or beam.kappa_o, not both%s", "");
             return BP_ERR_INPUT;
         }
@@ -956,34 +962,53 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     }
     if (isfinite(c->mu_r)) {
         if (!isfinite(c->mass_per_length_kg_m) || !isfinite(c->length_m)) {
-            set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
+            set_err(p->err, p->file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
                     "sets pendulum.mass_kg = mb lb/mu_r, so it needs beam.length_m and "
                     "beam.mass_per_length_kg_m%s", "");
             return BP_ERR_INPUT;
         }
         if (isfinite(c->mass_kg) && line_of(p, "pendulum", "mass_kg") && line_of(p, "beam", "mu_r")) {
-            set_err(err, file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
+            set_err(p->err, p->file, line_of(p, "beam", "mu_r"), "beam.mu_r", "",
                     "give either pendulum.mass_kg or beam.mu_r, not both%s", "");
             return BP_ERR_INPUT;
         }
         c->mass_kg = c->mass_per_length_kg_m * c->length_m / c->mu_r;
     }
+    return 0;
+}
+
+/* The physical form: required keys, derived keys, the pendulum mass and EI in range, the
+ * standing beam's buckling; returns 0 or BP_ERR_INPUT. */
+static int validate_physical(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    char v[64];
+    c->nondimensional = 0;
+    size_t first_req = c->type == BP_MODEL_CABLE ? 3 : c->type == BP_MODEL_AXIAL ? 1 : 0;
+    if (validate_required(p, first_req) || derive_keys(p))
+        return BP_ERR_INPUT;
     if (!isfinite(c->mass_kg)) c->mass_kg = 0.0;   /* lone beam without a mass given */
     if (c->enabled && !(c->mass_kg > 0 && isfinite(c->mass_kg))) {
         snprintf(v, sizeof v, "%g", c->mass_kg);
-        set_err(err, file, 0, "pendulum.mass_kg", v,
+        set_err(p->err, p->file, 0, "pendulum.mass_kg", v,
                 "the (derived) pendulum mass must be finite and > 0%s", "");
         return BP_ERR_INPUT;
     }
     if (first_req == 0 && (!(c->EI_Nm2 > 0) || !isfinite(c->EI_Nm2))) {
         snprintf(v, sizeof v, "%g", c->EI_Nm2);
-        set_err(err, file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
+        set_err(p->err, p->file, 0, "beam.EI_Nm2", v, "derived EI_Nm2 out of range%s", "");
         return BP_ERR_INPUT;
     }
     if (first_req == 0 && check_buckling(p))
         return BP_ERR_INPUT;
-    if (modes_only)
-        return 0;
+    return 0;
+}
+
+/* The base (its motion, or the sine's keys) and, for every model but linear, the cable
+ * and the pendulum; returns 0 or the status. */
+static int validate_base_cable(parse_ctx *p)
+{
+    bp_case *c = p->c;
     if (c->motion != BP_BASE_SINE) {
         int rc = validate_motion(p);
         if (rc)
@@ -991,33 +1016,41 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     }
     int sine = c->motion == BP_BASE_SINE;
     if (sine && !isfinite(c->amplitude_m) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
-        set_err(err, file, 0, "base.amplitude_m", "", "missing required key in [base]%s", "");
+        set_err(p->err, p->file, 0, "base.amplitude_m", "", "missing required key in [base]%s", "");
         return BP_ERR_INPUT;
     }
     if (sine && !isfinite(c->frequency_hz) && c->type != BP_MODEL_CABLE && c->type != BP_MODEL_AXIAL) {
-        set_err(err, file, 0, "base.frequency_hz", "", "missing required key in [base]%s", "");
+        set_err(p->err, p->file, 0, "base.frequency_hz", "", "missing required key in [base]%s", "");
         return BP_ERR_INPUT;
     }
-    if (c->type != BP_MODEL_LINEAR) {
-        if (!isfinite(c->EA_N)) {
-            set_err(err, file, 0, "cable.EA_N", "",
-                    "missing required key in [cable] (model.type needs the cable)%s", "");
-            return BP_ERR_INPUT;
-        }
-        if (!isfinite(c->cable_density_kg_m3)) {
-            set_err(err, file, 0, "cable.density_kg_m3", "",
-                    "missing required key in [cable] (model.type needs the cable)%s", "");
-            return BP_ERR_INPUT;
-        }
-        if (!c->enabled) {
-            set_err(err, file, line_of(p, "pendulum", "enabled"), "pendulum.enabled", "false",
-                    "model.type %s needs the pendulum", bp_model_name(c->type));
-            return BP_ERR_INPUT;
-        }
+    if (c->type == BP_MODEL_LINEAR)
+        return 0;
+    if (!isfinite(c->EA_N)) {
+        set_err(p->err, p->file, 0, "cable.EA_N", "",
+                "missing required key in [cable] (model.type needs the cable)%s", "");
+        return BP_ERR_INPUT;
     }
-    /* an initial swing: the coupled model has the cable angle as a state, the linear and
-     * delayed models project the displaced mass on their modes; the cable and axial
-     * models prescribe the swing, and there is nothing to swing without the pendulum */
+    if (!isfinite(c->cable_density_kg_m3)) {
+        set_err(p->err, p->file, 0, "cable.density_kg_m3", "",
+                "missing required key in [cable] (model.type needs the cable)%s", "");
+        return BP_ERR_INPUT;
+    }
+    if (!c->enabled) {
+        set_err(p->err, p->file, line_of(p, "pendulum", "enabled"), "pendulum.enabled", "false",
+                "model.type %s needs the pendulum", bp_model_name(c->type));
+        return BP_ERR_INPUT;
+    }
+    return 0;
+}
+
+/* An initial swing: the coupled model has the cable angle as a state, the linear and
+ * delayed models project the displaced mass on their modes; the cable and axial models
+ * prescribe the swing, and there is nothing to swing without the pendulum.  Returns 0 or
+ * BP_ERR_INPUT. */
+static int validate_swing(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    char v[64];
     for (int i = 0; i < 2; ++i) {
         double val = i ? c->initial_rate_rad_s : c->initial_angle_rad;
         const char *key = i ? "initial_rate_rad_s" : "initial_angle_rad";
@@ -1028,25 +1061,34 @@ static int validate_ctx(parse_ctx *p, int modes_only)
             snprintf(full, sizeof full, "model.%s", key);
             snprintf(v, sizeof v, "%g", val);
             if (!takes)
-                set_err(err, file, line_of(p, "model", key), full, v,
+                set_err(p->err, p->file, line_of(p, "model", key), full, v,
                         "an initial swing needs model.type = linear, delayed or coupled (the "
                         "%s model prescribes the swing; allowed here: 0)",
                         bp_model_name(c->type));
             else
-                set_err(err, file, line_of(p, "model", key), full, v,
+                set_err(p->err, p->file, line_of(p, "model", key), full, v,
                         "an initial swing needs the pendulum (pendulum.enabled = true; "
                         "allowed here: 0)%s", "");
             return BP_ERR_INPUT;
         }
     }
+    return 0;
+}
+
+/* The solver's keys: the ERK order, the closed form's model, a step the time resolution
+ * allows; returns 0 or BP_ERR_INPUT. */
+static int validate_solver(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    char v[64];
     if (c->erk_order != 4 && c->erk_order != 6 && c->erk_order != 8) {
         snprintf(v, sizeof v, "%d", c->erk_order);
-        set_err(err, file, line_of(p, "solver", "erk_order"), "solver.erk_order", v,
+        set_err(p->err, p->file, line_of(p, "solver", "erk_order"), "solver.erk_order", v,
                 "allowed: 4, 6 or 8%s", "");
         return BP_ERR_INPUT;
     }
     if (c->method == BP_METHOD_EXACT && c->type != BP_MODEL_LINEAR) {
-        set_err(err, file, line_of(p, "solver", "method"), "solver.method", "exact",
+        set_err(p->err, p->file, line_of(p, "solver", "method"), "solver.method", "exact",
                 "the closed form exists for model.type = linear only%s", "");
         return BP_ERR_INPUT;
     }
@@ -1055,20 +1097,29 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     double t_res_s = nextafter(c->t_end_s, INFINITY) - c->t_end_s;
     if (c->max_step_s > 0 && c->max_step_s < t_res_s) {
         snprintf(v, sizeof v, "%g", c->max_step_s);
-        set_err(err, file, line_of(p, "solver", "max_step_s"), "solver.max_step_s", v,
+        set_err(p->err, p->file, line_of(p, "solver", "max_step_s"), "solver.max_step_s", v,
                 "below the time resolution of the run (%.3g s: the spacing of the times "
                 "near solver.t_end_s, where t + step == t; 0 = no limit)", t_res_s);
         return BP_ERR_INPUT;
     }
+    return 0;
+}
+
+/* The outputs: the history grid, the snapshot times, the axial stations; returns 0 or
+ * BP_ERR_INPUT. */
+static int validate_output(parse_ctx *p)
+{
+    bp_case *c = p->c;
+    char v[64];
     if (c->dt_s > c->t_end_s) {
         snprintf(v, sizeof v, "%g", c->dt_s);
-        set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
+        set_err(p->err, p->file, line_of(p, "output", "dt_s"), "output.dt_s", v,
                 "must not exceed solver.t_end_s%s", "");
         return BP_ERR_INPUT;
     }
     if (c->t_end_s / c->dt_s > 2e7) {
         snprintf(v, sizeof v, "%g", c->dt_s);
-        set_err(err, file, line_of(p, "output", "dt_s"), "output.dt_s", v,
+        set_err(p->err, p->file, line_of(p, "output", "dt_s"), "output.dt_s", v,
                 "more than 2e7 output rows: raise output.dt_s or lower solver.t_end_s%s", "");
         return BP_ERR_INPUT;
     }
@@ -1078,7 +1129,7 @@ static int validate_ctx(parse_ctx *p, int modes_only)
         snprintf(v, sizeof v, "%g", c->snapshots_s[0]);
         char te[32];
         snprintf(te, sizeof te, "%g", c->t_end_s);
-        set_err(err, file, line_of(p, "output", "snapshots_s"), "output.snapshots_s", v,
+        set_err(p->err, p->file, line_of(p, "output", "snapshots_s"), "output.snapshots_s", v,
                 "no snapshot within the run: every time is after solver.t_end_s = %s s "
                 "(allowed: at least one time in [0, %s] s; the later ones are dropped)", te,
                 te);
@@ -1087,11 +1138,30 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     for (int i = 0; i < c->n_stations; ++i)
         if (c->stations_m[i] > c->length_m) {
             snprintf(v, sizeof v, "%g", c->stations_m[i]);
-            set_err(err, file, line_of(p, "axial", "stations_m"), "axial.stations_m", v,
+            set_err(p->err, p->file, line_of(p, "axial", "stations_m"), "axial.stations_m", v,
                     "station beyond the beam tip (beam.length_m)%s", "");
             return BP_ERR_INPUT;
         }
     return 0;
+}
+
+/* The whole case (modes_only: what `bpsim modes` needs), in the order the checks report:
+ * beam and pendulum, base and cable, swing, solver, outputs; returns 0 or the status. */
+static int validate_ctx(parse_ctx *p, int modes_only)
+{
+    bp_case *c = p->c;
+    int have_phys_beam = isfinite(c->EI_Nm2) || isfinite(c->length_m) ||
+                         isfinite(c->mass_per_length_kg_m);
+    if (!have_phys_beam && isfinite(c->kappa_o))
+        return validate_nondim(p, modes_only);
+    int rc = validate_physical(p);
+    if (rc || modes_only)
+        return rc;
+    rc = validate_base_cable(p);
+    if (!rc) rc = validate_swing(p);
+    if (!rc) rc = validate_solver(p);
+    if (!rc) rc = validate_output(p);
+    return rc;
 }
 
 int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err)
