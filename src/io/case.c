@@ -715,6 +715,24 @@ void bp_case_flex_params(const bp_case *c, int pendulum, int tip_weight, bp_flex
                            .tip_weight = !with_p && tip_weight && c->enabled};
 }
 
+void bp_case_cable_params(const bp_case *c, bp_cable_params *cp)
+{
+    *cp = (bp_cable_params){.EA_N = c->EA_N, .density_kg_m3 = c->cable_density_kg_m3,
+                            .area_m2 = c->area_m2, .length_m = c->cable_length_m,
+                            .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
+}
+
+void bp_case_axial_params(const bp_case *c, bp_axial_params *ap)
+{
+    *ap = (bp_axial_params){.bar_E_Pa = c->axial_E_Pa,
+                            .bar_density_kg_m3 = c->axial_density_kg_m3,
+                            .bar_mass_per_length_kg_m = c->mass_per_length_kg_m,
+                            .bar_length_m = c->length_m, .cable_EA_N = c->EA_N,
+                            .cable_density_kg_m3 = c->cable_density_kg_m3,
+                            .cable_area_m2 = c->area_m2, .cable_length_m = c->cable_length_m,
+                            .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
+}
+
 double bp_case_gamma(const bp_case *c)
 {
     bp_flex_params fp;

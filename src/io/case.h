@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "modes/axialmodes.h"
+#include "modes/cablemodes.h"
 #include "modes/flexmodes.h"
 
 #define BP_MAX_LIST 64   /* longest list value (snapshots, stations) */
@@ -143,6 +145,10 @@ double bp_case_tip_load(const bp_case *c);
  * it still carries the pendulum's weight at its tip (the coupled model, docs/gravity.md
  * §5).  The nondimensional form (modes only) has lb = mb = omega_o = 1 and lc = lb. */
 void bp_case_flex_params(const bp_case *c, int pendulum, int tip_weight, bp_flex_params *fp);
+/* The parameters of the cable + tip-mass eigenset (docs/models.md §4) and of the coupled
+ * beam-cable extensional eigenset (§5) of case c: the one place they are read from a case. */
+void bp_case_cable_params(const bp_case *c, bp_cable_params *cp);
+void bp_case_axial_params(const bp_case *c, bp_axial_params *ap);
 
 /* Every key with its meaning, unit, default and allowed range: plain text for
  * `bpsim keys`, or a Markdown table (markdown = 1) for the README. */

@@ -302,17 +302,16 @@ static int mode_sets(bp_model *m, delayed_impl *D, const bp_case *c, bp_modecach
 {
     bp_flex_params fp;
     bp_case_flex_params(c, 1, 0, &fp);
-    bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
-                          c->mass_kg, c->paper_projection};
+    bp_cable_params cp;
+    bp_case_cable_params(c, &cp);
     if (bp_modecache_flex(mc, &fp, n.nf, &D->flex) ||
         bp_modecache_cable(mc, &cp, n.nc, &D->cable)) {
         snprintf(err, errlen, "could not compute the flexural or cable modes of this case");
         return BP_ERR_INPUT;
     }
     if (n.na) {
-        bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
-                              c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
-                              c->cable_length_m, c->mass_kg, c->paper_projection};
+        bp_axial_params ap;
+        bp_case_axial_params(c, &ap);
         if (bp_modecache_axial(mc, &ap, n.na, &D->axial)) {
             snprintf(err, errlen, "could not compute the extensional modes of this case");
             return BP_ERR_INPUT;

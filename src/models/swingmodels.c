@@ -185,9 +185,8 @@ static int cable_create(const bp_model_ctx *ctx, bp_model **out)
     if (!m)
         return -1;
     swing_impl *S = m->impl;
-    bp_cable_params cp = {.EA_N = c->EA_N, .density_kg_m3 = c->cable_density_kg_m3,
-                          .area_m2 = c->area_m2, .length_m = c->cable_length_m,
-                          .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
+    bp_cable_params cp;
+    bp_case_cable_params(c, &cp);
     if (bp_modecache_cable(mc, &cp, n, &S->cable)) {
         snprintf(err, errlen, "could not compute %d cable modes for this case", n);
         bp_model_free(m);
@@ -224,13 +223,8 @@ static int axial_create(const bp_model_ctx *ctx, bp_model **out)
     if (!m)
         return -1;
     swing_impl *S = m->impl;
-    bp_axial_params ap = {.bar_E_Pa = c->axial_E_Pa,
-                          .bar_density_kg_m3 = c->axial_density_kg_m3,
-                          .bar_mass_per_length_kg_m = c->mass_per_length_kg_m,
-                          .bar_length_m = c->length_m, .cable_EA_N = c->EA_N,
-                          .cable_density_kg_m3 = c->cable_density_kg_m3,
-                          .cable_area_m2 = c->area_m2, .cable_length_m = c->cable_length_m,
-                          .mass_kg = c->mass_kg, .paper_projection = c->paper_projection};
+    bp_axial_params ap;
+    bp_case_axial_params(c, &ap);
     if (bp_modecache_axial(mc, &ap, n, &S->axial)) {
         snprintf(err, errlen, "could not compute %d coupled extensional modes for this case",
                  n);

@@ -114,8 +114,8 @@ int bp_modetable_cable(const bp_case *c, int n_modes, bp_table *t, bp_cablemodes
     if (need_cable(c, err, errlen))
         return BP_ERR_INPUT;
     int nm = n_modes ? n_modes : c->cable_modes;
-    bp_cable_params cp = {c->EA_N, c->cable_density_kg_m3, c->area_m2, c->cable_length_m,
-                          c->mass_kg, c->paper_projection};
+    bp_cable_params cp;
+    bp_case_cable_params(c, &cp);
     bp_cablemodes *m;
     if (bp_cablemodes_create(&cp, nm, &m)) {
         snprintf(err, errlen, "%s: the cable eigenset could not be computed", c->path);
@@ -139,9 +139,8 @@ int bp_modetable_axial(const bp_case *c, int n_modes, bp_table *t, bp_axialmodes
     if (need_cable(c, err, errlen))
         return BP_ERR_INPUT;
     int nm = n_modes ? n_modes : c->axial_modes;
-    bp_axial_params ap = {c->axial_E_Pa, c->axial_density_kg_m3, c->mass_per_length_kg_m,
-                          c->length_m, c->EA_N, c->cable_density_kg_m3, c->area_m2,
-                          c->cable_length_m, c->mass_kg, c->paper_projection};
+    bp_axial_params ap;
+    bp_case_axial_params(c, &ap);
     bp_axialmodes *m;
     if (bp_axialmodes_create(&ap, nm, &m)) {
         snprintf(err, errlen, "%s: the extensional eigenset could not be computed", c->path);
