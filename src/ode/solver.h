@@ -45,33 +45,10 @@ typedef struct {
 
 typedef struct bp_solver bp_solver;
 
-/* States up to this count use the dense solver when linear_solver = auto.  Measured by
- * make bench (docs/bench.md): dense is > 5 % faster only at <= 4 states, KLU > 5 % faster
- * from 10 states on; the fitted crossover is at 5-6 states.
- *
- * The Jacobian's density does not move that crossover, so auto decides by size alone.
- * Measured (make bench, section "Dense vs KLU against the Jacobian's density":
- * tests/bench/ls_crossover.c, BDF on synthetic stiff linear ODEs, best of 3, 2 cores):
- * dense/KLU time ratio (> 1: KLU faster)
- *
- *   states                          8     12     16     32     64    128    256    384
- *   random pattern, 100 % dense    1.05   1.04   1.11   1.28   1.55   1.80   1.87   1.78
- *   random pattern, ~55 % dense    0.98   1.13   0.94   1.51   2.07   2.14   2.34   2.20
- *   modal coupling, ~55 % dense    1.00   1.07   1.14   1.53   2.13   2.74   3.29   4.97
- *   block diagonal (uncoupled)     1.07   1.18   1.19   1.57   2.50   4.67   8.61  13.1
- *
- * (the random patterns fill their LU factors completely from ~30 % density on: KLU's worst
- * case).  Above 6 states dense is > 5 % faster at 1 of 117 measured points (0.94, within
- * the noise of this shared machine; 0.97-1.17 in a 7-repetition rerun of 6-24 states):
- * at any density it is at best even at 8-16 states and KLU's left-looking
- * factorization streams one column at a time, SUNDIALS' dense LU (right-looking, no BLAS)
- * sweeps the whole trailing matrix per pivot.  The delayed model with 200 flexural modes
- * at delay 0 (412 states, nnz 82824, 49 % dense) runs 11x faster on KLU (0.2 s of Fig. 8:
- * dense 179 s, KLU 16.2 s), although KLU's own estimate puts its factors at 74 % of n^2:
- * the displacement rows of I - gamma J hold two entries, so eliminating them costs O(n^2)
- * and leaves a dense 206 x 206 block, ~8x fewer flops than a dense LU of 412.  So no
- * density threshold (nnz > f n^2 -> dense) exists that would pay off; a LAPACK-backed dense
- * solver (OpenBLAS dgetrf) could change this and should be re-measured then. */
+/* States up to this count use the dense solver when linear_solver = auto: the measured
+ * dense/KLU crossover lies at 5-6 states and the Jacobian's density does not move it, so
+ * auto decides by size alone (docs/bench.md, "Dense vs KLU: the measurements behind
+ * BP_AUTO_DENSE_MAX"). */
 #define BP_AUTO_DENSE_MAX 6
 
 /* 1 when linear_solver = auto uses KLU for this Jacobian pattern (by its size, above). */
