@@ -12,7 +12,8 @@
 #     others are ok (exit 3); a worker killed mid-point is recorded as crashed and
 #     --retry-failed recomputes it.
 #  4. --plan, --point, --shard K/N + merge (separate and shared directories) = the full
-#     sweep; meaningful exit codes; bad input exits 2 with what to do.
+#     sweep; meaningful exit codes; bad input exits 2 with what to do; a record file
+#     edited between runs makes --resume refuse, naming it.
 #  5. --modes-only = `bpsim modes --kappa-o` (paper Fig. 3); the wL envelope dip tells the
 #     pendulum's energy exchange (paper case) from none (lone beam).
 #  6. scripts/sweep-parallel.sh (GNU parallel), scripts/sweep-slurm.sh (job scripts run as
@@ -182,6 +183,32 @@ check $? "--shard 1/2 and 2/2 compute 6 disjoint points each (exit 0)"
 [ $rc = 2 ] && grep -q "hold different sweeps" "$tmp/err"; check $? "merge refuses shards of different sweeps (exit $rc)"
 "$BPSIM" sweep "$case_ini" --vary beam.mu_r=7 -o "$tmp/j1" 2>"$tmp/err"; rc=$?
 [ $rc = 2 ] && grep -q "holds another sweep" "$tmp/err"; check $? "a directory of another sweep is refused (exit $rc)"
+# the fingerprint covers the bytes of the records the points read (a --vary list of
+# records and the case's own record_file): edit one and --resume refuses, naming it
+mkdir -p "$tmp/rec/records"
+cp "$root/cases/records/synthetic.at2" "$tmp/rec/records/a.at2"
+cp "$root/cases/records/synthetic.at2" "$tmp/rec/records/b.at2"
+sed 's/^record_pad_s = 10/record_pad_s = 0/; s/^method = bdf/method = exact/; s|records/synthetic.at2|records/a.at2|' \
+  "$root/cases/record.ini" > "$tmp/rec/rec.ini"
+RV="--vary base.record_file=records/a.at2,records/b.at2 --vary base.record_scale=1,2"
+"$BPSIM" sweep "$tmp/rec/rec.ini" $RV -o "$tmp/recs" 2>/dev/null; r1=$?
+"$BPSIM" sweep "$tmp/rec/rec.ini" $RV -o "$tmp/recs" --resume 2>"$tmp/err"; r2=$?
+[ $r1 = 0 ] && [ $r2 = 0 ] && grep -q "(4 resumed, 0 run" "$tmp/err"
+check $? "a sweep over two records resumes while the records are unchanged (exit $r1, $r2)"
+cp "$tmp/recs/sweep.csv" "$tmp/recs.before"
+# one sample of b.at2 changes in its last digit: a new record, the same size
+awk 'NR == 10 { sub(/[0-9]$/, $0 ~ /7$/ ? "3" : "7") } { print }' "$tmp/rec/records/b.at2" > "$tmp/b.new" &&
+  ! cmp -s "$tmp/b.new" "$tmp/rec/records/b.at2" && cat "$tmp/b.new" > "$tmp/rec/records/b.at2"
+"$BPSIM" sweep "$tmp/rec/rec.ini" $RV -o "$tmp/recs" --resume 2>"$tmp/err"; rc=$?
+[ $rc = 2 ] && grep -q "the record file $tmp/rec/records/b.at2 (base.record_file = records/b.at2) has changed" "$tmp/err" &&
+  cmp -s "$tmp/recs/sweep.csv" "$tmp/recs.before"
+check $? "--vary base.record_file: one record edited, --resume refuses naming it (exit $rc), sweep.csv untouched"
+"$BPSIM" sweep "$tmp/rec/rec.ini" --vary base.record_scale=1,2 -o "$tmp/reca" 2>/dev/null; r1=$?
+awk 'NR == 10 { sub(/[0-9]$/, $0 ~ /7$/ ? "3" : "7") } { print }' "$tmp/rec/records/a.at2" > "$tmp/a.new" &&
+  cat "$tmp/a.new" > "$tmp/rec/records/a.at2"
+"$BPSIM" sweep "$tmp/rec/rec.ini" --vary base.record_scale=1,2 -o "$tmp/reca" --resume 2>"$tmp/err"; rc=$?
+[ $r1 = 0 ] && [ $rc = 2 ] && grep -q "the record file $tmp/rec/records/a.at2 (base.record_file = records/a.at2) has changed" "$tmp/err"
+check $? "the case's own record_file edited: --resume refuses naming it (exit $rc)"
 expect_bad() {  # PATTERN DESCRIPTION -- args...
   pat=$1; what=$2; shift 3
   "$BPSIM" sweep "$@" >/dev/null 2>"$tmp/err"; rc=$?

@@ -24,6 +24,16 @@ typedef struct {
     char **values;
 } bp_sweep_axis;
 
+/* A record file the sweep's points read (docs/batch.md): base.record_file as the case,
+ * --set or a --vary value gives it, the path the points resolve it to (beside the case
+ * file) and the FNV-1a of its bytes when the sweep started ("unreadable" when they could
+ * not be read: the points that need it fail on their own). */
+typedef struct {
+    char *value;            /* base.record_file as given                             */
+    char *path;             /* resolved against the case file's directory            */
+    char hash[17];
+} bp_sweep_record;
+
 /* The sweep: the case (path + --set overrides), the axes, what each point computes.
  * Point i has axis indices in row-major order: the first --vary varies slowest. */
 typedef struct {
@@ -39,6 +49,8 @@ typedef struct {
                                from them, never from the file again                  */
     size_t case_len;
     uint64_t case_hash;     /* FNV-1a of case_text                                  */
+    int n_records;          /* the record files the points read, each once            */
+    bp_sweep_record *records;
     char fingerprint[17];   /* hex FNV-1a of everything above: the sweep's identity */
 } bp_sweep_plan;
 

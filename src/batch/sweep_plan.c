@@ -3,6 +3,7 @@
  * shards and hosts, and the case of one point (--set semantics). */
 #include "batch/sweep.h"
 #include "io/status.h"
+#include "excite/record.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -217,6 +218,11 @@ void bp_sweep_plan_free(bp_sweep_plan *p)
         free(p->set[k]);
     free(p->set);
     free(p->case_text);
+    for (int r = 0; r < p->n_records; ++r) {
+        free(p->records[r].value);
+        free(p->records[r].path);
+    }
+    free(p->records);
     memset(p, 0, sizeof *p);
 }
 
@@ -262,6 +268,108 @@ static int check_point(const bp_sweep_plan *p, long i, char *err, size_t errlen)
     snprintf(err, errlen, "%s\n  (sweep point %ld: %s; fix the --vary range, the --set "
              "overrides or the case file)", text, i, where);
     return BP_ERR_INPUT;
+}
+
+/* Add the record base.record_file = value, resolved to path, with the hash of its bytes,
+ * unless the plan has it already.  Returns 0, or -1 when out of memory. */
+static int add_record(bp_sweep_plan *p, const char *value, const char *path)
+{
+    for (int r = 0; r < p->n_records; ++r)
+        if (!strcmp(p->records[r].value, value))
+            return 0;
+    bp_sweep_record *nr = realloc(p->records, (size_t)(p->n_records + 1) * sizeof *nr);
+    if (!nr) return -1;
+    p->records = nr;
+    bp_sweep_record *rec = &p->records[p->n_records];
+    rec->value = strdup(value);
+    rec->path = strdup(path);
+    if (!rec->value || !rec->path) {
+        free(rec->value);
+        free(rec->path);
+        return -1;
+    }
+    char *text;
+    size_t len;
+    bp_record_error e;
+    int rc = bp_record_read_bytes(path, &text, &len, &e);
+    if (rc < 0) {
+        free(rec->value);
+        free(rec->path);
+        return -1;
+    }
+    if (rc)
+        snprintf(rec->hash, sizeof rec->hash, "unreadable");
+    else
+        snprintf(rec->hash, sizeof rec->hash, "%016llx",
+                 (unsigned long long)fnv1a(FNV_INIT, text, len));
+    free(text);
+    p->n_records++;
+    return 0;
+}
+
+/* The record files the points read, into p->records: base.record_file at point 0 (the
+ * case's or --set's), or at each value of a --vary base.record_file axis (the others at
+ * their first value; the plan validated those points).  Only base.record_file names a
+ * file a point reads besides the case; --modes-only points read none.  Returns 0, or 2
+ * with err. */
+static int collect_records(bp_sweep_plan *p, char *err, size_t errlen)
+{
+    if (p->modes_only)    /* an eigenset reads no record */
+        return 0;
+    long stride = 1, rec_stride = 1;
+    int rec_axis = -1;
+    for (int a = p->n_axes - 1; a >= 0; --a) {
+        if (!strcmp(p->axes[a].key, "base.record_file")) {
+            rec_axis = a;
+            rec_stride = stride;
+        }
+        stride *= p->axes[a].n;
+    }
+    int n = rec_axis >= 0 ? p->axes[rec_axis].n : 1;
+    for (int v = 0; v < n; ++v) {
+        bp_case c;
+        bp_case_error e;
+        if (bp_sweep_point_case(p, v * rec_stride, &c, &e))
+            return check_point(p, v * rec_stride, err, errlen);
+        if (!c.record_file[0])
+            continue;
+        char path[BP_MAX_PATH + 1100];
+        bp_case_record_path(&c, path, sizeof path);
+        if (add_record(p, c.record_file, path)) {
+            snprintf(err, errlen, "out of memory");
+            return BP_ERR_INPUT;
+        }
+    }
+    return 0;
+}
+
+/* p->fingerprint: the case bytes, overrides, axes with every value, mode (not the path,
+ * so shards run on other hosts or from other directories agree) and, when the points
+ * read records, each record's name as given and the hash of its bytes (a sweep without
+ * records keeps the fingerprint it always had). */
+static void fingerprint(bp_sweep_plan *p)
+{
+    uint64_t h = FNV_INIT;
+    char line[1200];
+    int n = snprintf(line, sizeof line, "bpsim-sweep-1\nmode=%s\ncase=%016llx\n",
+                     p->modes_only ? "modes" : "run", (unsigned long long)p->case_hash);
+    h = fnv1a(h, line, (size_t)n);
+    for (int k = 0; k < p->n_set; ++k) {
+        h = fnv1a(h, "set=", 4);
+        h = fnv1a(h, p->set[k], strlen(p->set[k]) + 1);
+    }
+    for (int a = 0; a < p->n_axes; ++a) {
+        h = fnv1a(h, "vary=", 5);
+        h = fnv1a(h, p->axes[a].key, strlen(p->axes[a].key) + 1);
+        for (int v = 0; v < p->axes[a].n; ++v)
+            h = fnv1a(h, p->axes[a].values[v], strlen(p->axes[a].values[v]) + 1);
+    }
+    for (int r = 0; r < p->n_records; ++r) {
+        h = fnv1a(h, "record=", 7);
+        h = fnv1a(h, p->records[r].value, strlen(p->records[r].value) + 1);
+        h = fnv1a(h, p->records[r].hash, strlen(p->records[r].hash) + 1);
+    }
+    snprintf(p->fingerprint, sizeof p->fingerprint, "%016llx", (unsigned long long)h);
 }
 
 int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
@@ -318,24 +426,6 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
     if (read_case(p, case_path, err, errlen))
         goto fail;
     p->case_hash = fnv1a(FNV_INIT, p->case_text, p->case_len);
-    /* the fingerprint: case bytes, overrides, axes with every value, mode (not the path,
-     * so shards run on other hosts or from other directories agree) */
-    uint64_t h = FNV_INIT;
-    char line[1200];
-    int n = snprintf(line, sizeof line, "bpsim-sweep-1\nmode=%s\ncase=%016llx\n",
-                     modes_only ? "modes" : "run", (unsigned long long)p->case_hash);
-    h = fnv1a(h, line, (size_t)n);
-    for (int k = 0; k < p->n_set; ++k) {
-        h = fnv1a(h, "set=", 4);
-        h = fnv1a(h, p->set[k], strlen(p->set[k]) + 1);
-    }
-    for (int a = 0; a < p->n_axes; ++a) {
-        h = fnv1a(h, "vary=", 5);
-        h = fnv1a(h, p->axes[a].key, strlen(p->axes[a].key) + 1);
-        for (int v = 0; v < p->axes[a].n; ++v)
-            h = fnv1a(h, p->axes[a].values[v], strlen(p->axes[a].values[v]) + 1);
-    }
-    snprintf(p->fingerprint, sizeof p->fingerprint, "%016llx", (unsigned long long)h);
     /* validate: every point of a modest plan, else each axis value at the others' first */
     if (p->n_points <= BP_SWEEP_FULL_CHECK) {
         for (long i = 0; i < p->n_points; ++i)
@@ -348,6 +438,10 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
             stride *= p->axes[a].n;
         }
     }
+    /* the records of validated points, then the identity of the whole */
+    if (collect_records(p, err, errlen))
+        goto fail;
+    fingerprint(p);
     return 0;
 fail:
     bp_sweep_plan_free(p);

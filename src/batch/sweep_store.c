@@ -144,6 +144,35 @@ int bp_sweep_store_id(const char *dir, bp_sweep_id *id, char *err, size_t errlen
     return 0;
 }
 
+/* When DIR/plan.txt lists one of p's record files (base.record_file as given) with
+ * other bytes than it has now, say so in err, naming the file, and return 1; else 0. */
+static int changed_record(const char *dir, const bp_sweep_plan *p, char *err, size_t errlen)
+{
+    FILE *fp = open_read(dir, "plan.txt");
+    if (!fp)
+        return 0;
+    char line[BP_SWEEP_LINE_MAX + 64], was[17];
+    int found = 0, off = 0;
+    while (!found && fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = 0;
+        off = 0;
+        if (sscanf(line, "record = %16s %n", was, &off) != 1 || !off)
+            continue;
+        for (int r = 0; r < p->n_records && !found; ++r) {
+            const bp_sweep_record *rec = &p->records[r];
+            if (strcmp(line + off, rec->value) || !strcmp(was, rec->hash))
+                continue;
+            snprintf(err, errlen, "the record file %s (base.record_file = %s) has changed "
+                     "since the points in %s were computed (its bytes hash %s, they had %s): "
+                     "restore it to resume, or use another -o DIR, or remove %s to start "
+                     "this sweep there", rec->path, rec->value, dir, rec->hash, was, dir);
+            found = 1;
+        }
+    }
+    fclose(fp);
+    return found;
+}
+
 int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size_t errlen)
 {
     int pfd = bp_fs_open_dir(dir, "points", 1, err, errlen);
@@ -157,10 +186,11 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
         if (bp_sweep_store_id(dir, &id, err, errlen))
             return BP_ERR_INPUT;
         if (strcmp(id.fingerprint, p->fingerprint)) {
-            snprintf(err, errlen, "%s holds another sweep (fingerprint %s; this one is %s: the "
-                     "case file, --set, --vary or --modes-only differ): use another -o DIR, "
-                     "or remove %s to start this sweep there", dir, id.fingerprint,
-                     p->fingerprint, dir);
+            if (!changed_record(dir, p, err, errlen))
+                snprintf(err, errlen, "%s holds another sweep (fingerprint %s; this one is %s: "
+                         "the case file, --set, --vary, --modes-only or a record file "
+                         "differ): use another -o DIR, or remove %s to start this sweep "
+                         "there", dir, id.fingerprint, p->fingerprint, dir);
             return BP_ERR_INPUT;
         }
         return 0;
@@ -169,6 +199,7 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
     size_t cap = 4096 + (size_t)BP_SWEEP_LINE_MAX;
     for (int k = 0; k < p->n_set; ++k) cap += strlen(p->set[k]) + 16;
     for (int a = 0; a < p->n_axes; ++a) cap += strlen(p->axes[a].spec) + 160;
+    for (int r = 0; r < p->n_records; ++r) cap += strlen(p->records[r].value) + 32;
     char *txt = malloc(cap), cols[BP_SWEEP_LINE_MAX];
     if (!txt || bp_sweep_header(p, 1, cols, sizeof cols)) {
         free(txt);
@@ -185,7 +216,11 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
     for (int a = 0; a < p->n_axes; ++a)
         o += (size_t)snprintf(txt + o, cap - o, "vary = %s=%s (%d values)\n", p->axes[a].key,
                               p->axes[a].spec, p->axes[a].n);
-    snprintf(txt + o, cap - o, "columns = %s\n", cols);
+    for (int r = 0; r < p->n_records && o < cap; ++r)
+        o += (size_t)snprintf(txt + o, cap - o, "record = %s %s\n", p->records[r].hash,
+                              p->records[r].value);
+    if (o < cap)
+        snprintf(txt + o, cap - o, "columns = %s\n", cols);
     /* plan.csv: the manifest */
     size_t mcap = 256, mo = 0;
     char *man = malloc(mcap);

@@ -286,13 +286,11 @@ int bp_record_parse(const char *text, size_t len, bp_record_format fmt, bp_recor
     return rc;
 }
 
-int bp_record_read(const char *path, bp_record_format fmt, bp_record *r, bp_record_error *e)
+int bp_record_read_bytes(const char *path, char **text, size_t *len, bp_record_error *e)
 {
-    memset(r, 0, sizeof *r);
+    *text = NULL;
+    *len = 0;
     memset(e, 0, sizeof *e);
-    if (fmt == BP_RECFMT_AUTO && (fmt = bp_record_format_of(path)) == BP_RECFMT_AUTO)
-        return fail(e, 0, "cannot tell the record format from the file name (.csv, .txt, "
-                    ".at2): set base.record_format = csv | at2");
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0)
         return fail(e, 0, "cannot read the record: %s", strerror(errno));
@@ -307,13 +305,13 @@ int bp_record_read(const char *path, bp_record_format fmt, bp_record *r, bp_reco
                     (long long)st.st_size, BP_RECORD_MAX_BYTES);
     }
     size_t size = (size_t)st.st_size, got = 0;
-    char *text = malloc(size + 1);
-    if (!text) {
+    char *buf = malloc(size + 1);
+    if (!buf) {
         close(fd);
         return -1;
     }
     while (got < size) {
-        ssize_t k = read(fd, text + got, size - got);
+        ssize_t k = read(fd, buf + got, size - got);
         if (k < 0 && errno == EINTR)
             continue;
         if (k <= 0)
@@ -321,8 +319,29 @@ int bp_record_read(const char *path, bp_record_format fmt, bp_record *r, bp_reco
         got += (size_t)k;
     }
     close(fd);
-    int rc = got == size ? bp_record_parse(text, size, fmt, r, e)
-                         : fail(e, 0, "cannot read the record: short read");
+    if (got != size) {
+        free(buf);
+        return fail(e, 0, "cannot read the record: short read");
+    }
+    buf[size] = 0;
+    *text = buf;
+    *len = size;
+    return 0;
+}
+
+int bp_record_read(const char *path, bp_record_format fmt, bp_record *r, bp_record_error *e)
+{
+    memset(r, 0, sizeof *r);
+    memset(e, 0, sizeof *e);
+    if (fmt == BP_RECFMT_AUTO && (fmt = bp_record_format_of(path)) == BP_RECFMT_AUTO)
+        return fail(e, 0, "cannot tell the record format from the file name (.csv, .txt, "
+                    ".at2): set base.record_format = csv | at2");
+    char *text;
+    size_t size;
+    int rc = bp_record_read_bytes(path, &text, &size, e);
+    if (rc)
+        return rc;
+    rc = bp_record_parse(text, size, fmt, r, e);
     free(text);
     return rc;
 }

@@ -34,6 +34,10 @@ const char *bp_record_format_name(bp_record_format f);
  * (no memory). */
 int bp_record_parse(const char *text, size_t len, bp_record_format fmt, bp_record *r,
                     bp_record_error *e);
+/* The bytes of the regular file path (at most BP_RECORD_MAX_BYTES) into *text (malloc'ed,
+ * NUL-terminated; the caller frees it) and *len: what bp_record_read parses, for a sweep's
+ * fingerprint (docs/batch.md).  Returns 0, 2 (e filled) or -1 (no memory). */
+int bp_record_read_bytes(const char *path, char **text, size_t *len, bp_record_error *e);
 /* Read and parse the regular file path (fmt AUTO: by extension). Returns as parse. */
 int bp_record_read(const char *path, bp_record_format fmt, bp_record *r, bp_record_error *e);
 void bp_record_free(bp_record *r);
