@@ -12,6 +12,7 @@
  * values and slopes, as with CVODE. */
 #include "ode/steptype.h"
 
+#include "ode/nvfast.h"
 #include "ode/sunutil.h"
 
 #include <arkode/arkode.h>
@@ -164,6 +165,11 @@ static int erk_create(const bp_ode *ode, const bp_solver_opts *o, double t0, con
         goto fail;
     }
     memcpy(N_VGetArrayPointer(s->y), y0, (size_t)ode->n * sizeof(double));
+    /* compiled vector operations (nvfast.h): ERKStep's clones of y inherit them */
+    if (bp_nvector_fast_ops(s->y)) {
+        snprintf(err, errlen, "bp_nvector_fast_ops: not a serial vector");
+        goto fail;
+    }
     s->ark = ERKStepCreate(rhs_adapter, t0, s->y, s->ctx);
     if (!s->ark) {
         snprintf(err, errlen, "ERKStepCreate returned NULL (out of memory?)");
@@ -276,8 +282,11 @@ static int erk_dky(void *impl, double t, int k, double *out)
 {
     erk_solver *s = impl;
     N_Vector v = N_VMake_Serial(s->ode.n, out, s->ctx);
-    if (!v)
+    if (!v || bp_nvector_fast_ops(v)) {
+        if (v)
+            N_VDestroy(v);
         return -1;
+    }
     int flag = ERKStepGetDky(s->ark, t, k, v);
     N_VDestroy(v);
     return flag;
