@@ -8,6 +8,7 @@
  * (AMD ordering, whole pattern rewritten on every call, docs/models.md §8). */
 #include "ode/steptype.h"
 
+#include "ode/nvfast.h"
 #include "ode/sunutil.h"
 
 #include <cvode/cvode.h>
@@ -158,6 +159,13 @@ static int cv_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
     s->y = N_VNew_Serial(n, s->ctx);
     if ((rc = check_ptr(s->y, "N_VNew_Serial", err, errlen)))
         goto fail;
+    /* compiled vector operations (nvfast.h), bitwise the library's: CVODE's clones of y
+     * (its history array, the error weights, the Newton vectors) inherit them */
+    if (bp_nvector_fast_ops(s->y)) {
+        snprintf(err, errlen, "bp_nvector_fast_ops: not a serial vector");
+        rc = -1;
+        goto fail;
+    }
     memcpy(N_VGetArrayPointer(s->y), y0, (size_t)n * sizeof(double));
     s->cvode = CVodeCreate(s->adams ? CV_ADAMS : CV_BDF, s->ctx);
     if ((rc = check_ptr(s->cvode, "CVodeCreate", err, errlen)))
@@ -356,8 +364,11 @@ static int cv_dky(void *impl, double t, int k, double *out)
 {
     cv_solver *s = impl;
     N_Vector v = N_VMake_Serial(s->ode.n, out, s->ctx);
-    if (!v)
+    if (!v || bp_nvector_fast_ops(v)) {
+        if (v)
+            N_VDestroy(v);
         return -1;
+    }
     int flag = CVodeGetDky(s->cvode, t, k, v);
     N_VDestroy(v);
     return flag;

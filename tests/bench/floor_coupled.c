@@ -246,8 +246,8 @@ int main(int argc, char **argv)
         double t0 = now();
         CK(SUNContext_Create(NULL, &ctx));
         N_Vector y = N_VNew_Serial(N, ctx);
-        if (!strcmp(method, "erk"))         /* bpsim's compiled vector operations (nvfast.h) */
-            CK(bp_nvector_fast_ops(y));
+        /* bpsim's compiled vector operations (nvfast.h), for every method */
+        CK(bp_nvector_fast_ops(y));
         double *yv = N_VGetArrayPointer(y), f0, fd0;
         memset(yv, 0, (size_t)N * sizeof(double));
         base(&p, 0.0, &f0, &fd0);           /* comoving: everything moves with the base */

@@ -239,8 +239,8 @@ int main(int argc, char **argv)
         double t0 = now();
         CK(SUNContext_Create(NULL, &ctx));
         N_Vector y = N_VNew_Serial(N, ctx);
-        if (erk)         /* bpsim's compiled vector operations (nvfast.h) */
-            CK(bp_nvector_fast_ops(y));
+        /* bpsim's compiled vector operations (nvfast.h), for every method */
+        CK(bp_nvector_fast_ops(y));
         double *yv = N_VGetArrayPointer(y), s0, sd0;
         memset(yv, 0, (size_t)N * sizeof(double));
         if (!cable) {                 /* comoving: b_j(0) = 0, b_j'(0) = N~_j f'(0) */
