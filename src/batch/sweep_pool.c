@@ -253,178 +253,246 @@ static void pop_front(worker *w)
     if (w->queued) w->queued--;
 }
 
+/* The state of one bp_sweep_run_pool call: the plan and options it was given (borrowed),
+ * its workers, the points handed out and the counts; w, requeue, line and the result pipe
+ * are owned by that call and released by it. */
+typedef struct {
+    const bp_sweep_plan *p;
+    const bp_sweep_opts *o;
+    const long *todo;
+    long n_todo;
+    long next;              /* todo[next] is the next point never handed out           */
+    long finished;          /* points whose result arrived (or that crashed)           */
+    worker *w;
+    int nw;
+    long *requeue;          /* points queued behind a crashed one: handed out first    */
+    int n_requeue;
+    int res_pipe[2];
+    int io_error;           /* a row could not be stored                               */
+    char *line;             /* scratch row of a crashed point                          */
+    bp_sweep_progress pr;
+    bp_sweep_stats *st;
+} pool;
+
+/* SIGINT, SIGTERM, SIGHUP set bp_sweep_stop_signal and SIGPIPE is ignored while the pool
+ * runs; the previous actions go to old[0..3] for restore_signals. */
+static void catch_signals(struct sigaction old[4])
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;        /* no SA_RESTART: poll() returns EINTR at once */
+    sigemptyset(&sa.sa_mask);
+    bp_sweep_stop_signal = 0;
+    sigaction(SIGINT, &sa, &old[0]);
+    sigaction(SIGTERM, &sa, &old[1]);
+    sigaction(SIGHUP, &sa, &old[2]);
+    struct sigaction ign;
+    memset(&ign, 0, sizeof ign);
+    ign.sa_handler = SIG_IGN;       /* a dead worker's task pipe gives EPIPE, not death */
+    sigaction(SIGPIPE, &ign, &old[3]);
+}
+
+static void restore_signals(const struct sigaction old[4])
+{
+    sigaction(SIGINT, &old[0], NULL);
+    sigaction(SIGTERM, &old[1], NULL);
+    sigaction(SIGHUP, &old[2], NULL);
+    sigaction(SIGPIPE, &old[3], NULL);
+}
+
+/* Fill every live worker's queue up to QUEUE_DEPTH: requeued points first, then the next
+ * todo points.  A worker whose pipe is dead keeps its queue (it is reaped later). */
+static void dispatch(pool *pl)
+{
+    for (int j = 0; j < pl->nw; ++j) {
+        worker *w = &pl->w[j];
+        while (w->task_fd >= 0 && w->queued < QUEUE_DEPTH &&
+               (pl->n_requeue || pl->next < pl->n_todo)) {
+            long i = pl->n_requeue ? pl->requeue[pl->n_requeue - 1] : pl->todo[pl->next];
+            if (write_all(w->task_fd, &i, sizeof i)) break;   /* dead: reaped below */
+            if (pl->n_requeue) pl->n_requeue--; else pl->next++;
+            w->queue[w->queued++] = i;
+        }
+    }
+}
+
+/* Read every result waiting on the result pipe: each takes its point off the front of
+ * the queue that holds it and is counted (ok / failed, run, progress, I/O error). */
+static void drain_results(pool *pl)
+{
+    result_msg m;
+    while (read(pl->res_pipe[0], &m, sizeof m) == (ssize_t)sizeof m) {
+        for (int j = 0; j < pl->nw; ++j)
+            if (pl->w[j].queued && pl->w[j].queue[0] == m.point) { pop_front(&pl->w[j]); break; }
+        pl->finished++;
+        m.ok ? pl->st->ok++ : pl->st->failed++;
+        pl->st->run++;
+        if (m.io) pl->io_error = 1;
+        bp_sweep_progress_point(&pl->pr, m.ok);
+    }
+}
+
+/* Worker j died with status while computing the front of its queue: store that point as
+ * crashed (why: the signal or exit status) and requeue the points behind it.  A store
+ * error sets pl->io_error with its message in err. */
+static void store_crashed(pool *pl, int j, int status, char *err, size_t errlen)
+{
+    worker *w = &pl->w[j];
+    int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    char why[256];
+    if (sig)
+        snprintf(why, sizeof why, "crashed: the worker computing this point "
+                 "died of signal %d (%s)", sig, strsignal(sig));
+    else
+        snprintf(why, sizeof why, "crashed: the worker computing this point "
+                 "exited with status %d",
+                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    long bad = w->queue[0];
+    bp_sweep_failed_row(pl->p, bad, why, pl->line, BP_SWEEP_LINE_MAX);
+    if (bp_sweep_store_put(pl->o->dir, pl->p->fingerprint, bad, 0, pl->line,
+                           pl->o->do_fsync, err, errlen))
+        pl->io_error = 1;
+    pl->finished++;
+    pl->st->failed++;
+    pl->st->run++;
+    bp_sweep_progress_point(&pl->pr, 0);
+    for (int q = 1; q < w->queued; ++q) pl->requeue[pl->n_requeue++] = w->queue[q];
+    w->queued = 0;
+}
+
+/* Reap the workers that exited: their last results are counted first; one killed by
+ * SIGINT / SIGTERM / SIGHUP from outside stops the sweep; one that died on a point has
+ * it stored as crashed and is replaced while points remain.  Returns 0, or 4 when a
+ * worker could not be restarted (err says so). */
+static int reap_workers(pool *pl, char *err, size_t errlen)
+{
+    int rc = 0, status;
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+        int j = 0;
+        while (j < pl->nw && pl->w[j].pid != pid) ++j;
+        if (j == pl->nw) continue;
+        pl->w[j].pid = 0;
+        if (pl->w[j].task_fd >= 0) close(pl->w[j].task_fd);
+        pl->w[j].task_fd = -1;
+        drain_results(pl);   /* first: it may have reported its last point before dying */
+        int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+        if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
+            /* killed from outside (Ctrl-C reaches the whole process group) */
+            if (!bp_sweep_stop_signal) bp_sweep_stop_signal = sig;
+            continue;
+        }
+        if (pl->w[j].queued)
+            store_crashed(pl, j, status, err, errlen);
+        if ((pl->n_requeue || pl->next < pl->n_todo) && !bp_sweep_stop_signal &&
+            spawn(&pl->w[j], j, pl->w, pl->nw, pl->res_pipe, pl->p, pl->o)) {
+            snprintf(err, errlen, "cannot restart a worker: %s", strerror(errno));
+            rc = 4;
+        }
+    }
+    return rc;
+}
+
+/* Start the workers and run until every todo point is finished, a signal asks to stop,
+ * a row cannot be stored or a worker cannot be (re)started.  Returns 0 or 4 (err). */
+static int run_workers(pool *pl, char *err, size_t errlen)
+{
+    int rc = 0;
+    for (int j = 0; j < pl->nw; ++j)
+        if (spawn(&pl->w[j], j, pl->w, pl->nw, pl->res_pipe, pl->p, pl->o)) {
+            snprintf(err, errlen, "cannot start worker %d: %s (lower -j)", j + 1, strerror(errno));
+            rc = 4;
+            break;
+        }
+    pl->line = malloc(BP_SWEEP_LINE_MAX);
+    if (!pl->line) { rc = 4; snprintf(err, errlen, "out of memory"); }
+    while (!rc && pl->finished < pl->n_todo && !bp_sweep_stop_signal && !pl->io_error) {
+        dispatch(pl);
+        struct pollfd pfd = {pl->res_pipe[0], POLLIN, 0};
+        poll(&pfd, 1, 200);
+        /* results, then dead workers, then results again (a worker may report and exit) */
+        drain_results(pl);
+        rc = reap_workers(pl, err, errlen);
+        drain_results(pl);
+    }
+    free(pl->line);
+    pl->line = NULL;
+    if (pl->io_error && !rc) {
+        if (!err[0]) snprintf(err, errlen, "a point's row could not be stored (disk full?)");
+        rc = 4;
+    }
+    return rc;
+}
+
+/* Stop the workers: EOF on every task pipe ends idle ones, SIGTERM busy ones when the
+ * sweep was interrupted or failed (rc != 0); wait for all of them, then count the results
+ * that arrived meanwhile (those points are stored). */
+static void stop_workers(pool *pl, int rc)
+{
+    for (int j = 0; j < pl->nw; ++j) {
+        worker *w = &pl->w[j];
+        if (w->task_fd >= 0) close(w->task_fd);
+        w->task_fd = -1;
+        if (w->pid > 0 && (bp_sweep_stop_signal || rc)) kill(w->pid, SIGTERM);
+    }
+    for (int j = 0; j < pl->nw; ++j)
+        if (pl->w[j].pid > 0) {
+            int status;
+            while (waitpid(pl->w[j].pid, &status, 0) < 0 && errno == EINTR) {}
+        }
+    result_msg m;
+    while (read(pl->res_pipe[0], &m, sizeof m) == (ssize_t)sizeof m) {
+        m.ok ? pl->st->ok++ : pl->st->failed++;
+        pl->st->run++;
+        bp_sweep_progress_point(&pl->pr, m.ok);
+    }
+}
+
 int bp_sweep_run_pool(const bp_sweep_plan *p, const bp_sweep_opts *o, const long *todo,
                       long n_todo, bp_sweep_stats *st, char *err, size_t errlen)
 {
     double t0 = bp_sweep_now_s();
-    bp_sweep_progress pr;
-    bp_sweep_progress_start(&pr, st->selected, st->skipped, st->skipped_failed, n_todo,
+    pool pl = {.p = p, .o = o, .todo = todo, .n_todo = n_todo, .st = st,
+               .res_pipe = {-1, -1}};
+    bp_sweep_progress_start(&pl.pr, st->selected, st->skipped, st->skipped_failed, n_todo,
                             o->progress);
     if (n_todo == 0) {
         st->wall_s = 0.0;
         return 0;
     }
-    int nw = o->jobs < 1 ? 1 : o->jobs;
-    if (nw > n_todo) nw = (int)n_todo;
-    worker *w = calloc((size_t)nw, sizeof *w);
-    long *requeue = malloc((size_t)nw * QUEUE_DEPTH * sizeof(long));
-    if (!w || !requeue) {
-        free(w);
-        free(requeue);
+    pl.nw = o->jobs < 1 ? 1 : o->jobs;
+    if (pl.nw > n_todo) pl.nw = (int)n_todo;
+    pl.w = calloc((size_t)pl.nw, sizeof *pl.w);
+    pl.requeue = malloc((size_t)pl.nw * QUEUE_DEPTH * sizeof(long));
+    if (!pl.w || !pl.requeue) {
+        free(pl.w);
+        free(pl.requeue);
         snprintf(err, errlen, "out of memory");
         return BP_ERR_IO;
     }
-    for (int j = 0; j < nw; ++j) w[j].task_fd = -1;
-    int n_requeue = 0;
-    struct sigaction sa, old_int, old_term, old_hup, old_pipe;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_stop;        /* no SA_RESTART: poll() returns EINTR at once */
-    sigemptyset(&sa.sa_mask);
-    bp_sweep_stop_signal = 0;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
-    sigaction(SIGHUP, &sa, &old_hup);
-    struct sigaction ign;
-    memset(&ign, 0, sizeof ign);
-    ign.sa_handler = SIG_IGN;       /* a dead worker's task pipe gives EPIPE, not death */
-    sigaction(SIGPIPE, &ign, &old_pipe);
-
-    int rc = 0, res_pipe[2] = {-1, -1};
-    if (pipe(res_pipe)) {
+    for (int j = 0; j < pl.nw; ++j) pl.w[j].task_fd = -1;
+    struct sigaction old[4];
+    catch_signals(old);
+    int rc = 0;
+    if (pipe(pl.res_pipe)) {
         snprintf(err, errlen, "cannot create a pipe: %s", strerror(errno));
         rc = 4;
-        goto restore;
-    }
-    fcntl(res_pipe[0], F_SETFL, O_NONBLOCK);
-    fcntl(res_pipe[0], F_SETFD, FD_CLOEXEC);
-    for (int j = 0; j < nw; ++j)
-        if (spawn(&w[j], j, w, nw, res_pipe, p, o)) {
-            snprintf(err, errlen, "cannot start worker %d: %s (lower -j)", j + 1, strerror(errno));
-            rc = 4;
-            break;
+    } else {
+        fcntl(pl.res_pipe[0], F_SETFL, O_NONBLOCK);
+        fcntl(pl.res_pipe[0], F_SETFD, FD_CLOEXEC);
+        rc = run_workers(&pl, err, errlen);
+        stop_workers(&pl, rc);
+        if (bp_sweep_stop_signal && !rc) {
+            st->interrupted = bp_sweep_stop_signal;
+            rc = 128 + bp_sweep_stop_signal;
         }
-    long next = 0, finished = 0;
-    int io_error = 0;
-    char *line = malloc(BP_SWEEP_LINE_MAX);
-    if (!line) { rc = 4; snprintf(err, errlen, "out of memory"); }
-    while (!rc && finished < n_todo && !bp_sweep_stop_signal && !io_error) {
-        /* hand out points: requeued ones first */
-        for (int j = 0; j < nw; ++j) {
-            while (w[j].task_fd >= 0 && w[j].queued < QUEUE_DEPTH && (n_requeue || next < n_todo)) {
-                long i = n_requeue ? requeue[n_requeue - 1] : todo[next];
-                if (write_all(w[j].task_fd, &i, sizeof i)) break;   /* dead: reaped below */
-                if (n_requeue) n_requeue--; else next++;
-                w[j].queue[w[j].queued++] = i;
-            }
-        }
-        struct pollfd pfd = {res_pipe[0], POLLIN, 0};
-        poll(&pfd, 1, 200);
-        /* results, then dead workers, then results again (a worker may report and exit) */
-        for (int pass = 0; pass < 2; ++pass) {
-            result_msg m;
-            ssize_t r;
-            while ((r = read(res_pipe[0], &m, sizeof m)) == (ssize_t)sizeof m) {
-                for (int j = 0; j < nw; ++j)
-                    if (w[j].queued && w[j].queue[0] == m.point) { pop_front(&w[j]); break; }
-                finished++;
-                m.ok ? st->ok++ : st->failed++;
-                st->run++;
-                if (m.io) io_error = 1;
-                bp_sweep_progress_point(&pr, m.ok);
-            }
-            if (pass) break;
-            int status;
-            pid_t pid;
-            while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
-                int j = 0;
-                while (j < nw && w[j].pid != pid) ++j;
-                if (j == nw) continue;
-                w[j].pid = 0;
-                if (w[j].task_fd >= 0) close(w[j].task_fd);
-                w[j].task_fd = -1;
-                /* drain first: it may have reported its last point before dying */
-                while ((r = read(res_pipe[0], &m, sizeof m)) == (ssize_t)sizeof m) {
-                    for (int q = 0; q < nw; ++q)
-                        if (w[q].queued && w[q].queue[0] == m.point) { pop_front(&w[q]); break; }
-                    finished++;
-                    m.ok ? st->ok++ : st->failed++;
-                    st->run++;
-                    if (m.io) io_error = 1;
-                    bp_sweep_progress_point(&pr, m.ok);
-                }
-                int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-                if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) {
-                    /* killed from outside (Ctrl-C reaches the whole process group) */
-                    if (!bp_sweep_stop_signal) bp_sweep_stop_signal = sig;
-                    continue;
-                }
-                if (w[j].queued) {
-                    char why[256];
-                    if (sig)
-                        snprintf(why, sizeof why, "crashed: the worker computing this point "
-                                 "died of signal %d (%s)", sig, strsignal(sig));
-                    else
-                        snprintf(why, sizeof why, "crashed: the worker computing this point "
-                                 "exited with status %d",
-                                 WIFEXITED(status) ? WEXITSTATUS(status) : -1);
-                    long bad = w[j].queue[0];
-                    bp_sweep_failed_row(p, bad, why, line, BP_SWEEP_LINE_MAX);
-                    if (bp_sweep_store_put(o->dir, p->fingerprint, bad, 0, line, o->do_fsync,
-                                           err, errlen))
-                        io_error = 1;
-                    finished++;
-                    st->failed++;
-                    st->run++;
-                    bp_sweep_progress_point(&pr, 0);
-                    for (int q = 1; q < w[j].queued; ++q) requeue[n_requeue++] = w[j].queue[q];
-                    w[j].queued = 0;
-                }
-                if ((n_requeue || next < n_todo) && !bp_sweep_stop_signal &&
-                    spawn(&w[j], j, w, nw, res_pipe, p, o)) {
-                    snprintf(err, errlen, "cannot restart a worker: %s", strerror(errno));
-                    rc = 4;
-                }
-            }
-        }
+        bp_sweep_progress_draw(&pl.pr, 1);
     }
-    free(line);
-    if (io_error && !rc) {
-        if (!err[0]) snprintf(err, errlen, "a point's row could not be stored (disk full?)");
-        rc = 4;
-    }
-    /* stop: EOF on every task pipe ends idle workers; a signal terminates busy ones */
-    for (int j = 0; j < nw; ++j) {
-        if (w[j].task_fd >= 0) close(w[j].task_fd);
-        w[j].task_fd = -1;
-        if (w[j].pid > 0 && (bp_sweep_stop_signal || rc)) kill(w[j].pid, SIGTERM);
-    }
-    for (int j = 0; j < nw; ++j)
-        if (w[j].pid > 0) {
-            int status;
-            while (waitpid(w[j].pid, &status, 0) < 0 && errno == EINTR) {}
-        }
-    {   /* results that arrived while stopping are stored: count them */
-        result_msg m;
-        while (read(res_pipe[0], &m, sizeof m) == (ssize_t)sizeof m) {
-            m.ok ? st->ok++ : st->failed++;
-            st->run++;
-            bp_sweep_progress_point(&pr, m.ok);
-        }
-    }
-    if (bp_sweep_stop_signal && !rc) {
-        st->interrupted = bp_sweep_stop_signal;
-        rc = 128 + bp_sweep_stop_signal;
-    }
-    bp_sweep_progress_draw(&pr, 1);
-restore:
-    if (res_pipe[0] >= 0) close(res_pipe[0]);
-    if (res_pipe[1] >= 0) close(res_pipe[1]);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
-    sigaction(SIGHUP, &old_hup, NULL);
-    sigaction(SIGPIPE, &old_pipe, NULL);
-    free(w);
-    free(requeue);
+    if (pl.res_pipe[0] >= 0) close(pl.res_pipe[0]);
+    if (pl.res_pipe[1] >= 0) close(pl.res_pipe[1]);
+    restore_signals(old);
+    free(pl.w);
+    free(pl.requeue);
     st->wall_s = bp_sweep_now_s() - t0;
     return rc;
 }

@@ -173,29 +173,29 @@ static int changed_record(const char *dir, const bp_sweep_plan *p, char *err, si
     return found;
 }
 
-int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size_t errlen)
+/* DIR holds a plan (plan.txt): check that it is p's.  Returns 0, or 2 with err naming a
+ * changed record file or, otherwise, the two fingerprints. */
+static int check_same_sweep(const char *dir, const bp_sweep_plan *p, char *err, size_t errlen)
 {
-    int pfd = bp_fs_open_dir(dir, "points", 1, err, errlen);
-    if (pfd < 0)
-        return BP_ERR_IO;
-    close(pfd);
-    FILE *have = open_read(dir, "plan.txt");
-    if (have || errno != ENOENT) {
-        if (have) fclose(have);
-        bp_sweep_id id;
-        if (bp_sweep_store_id(dir, &id, err, errlen))
-            return BP_ERR_INPUT;
-        if (strcmp(id.fingerprint, p->fingerprint)) {
-            if (!changed_record(dir, p, err, errlen))
-                snprintf(err, errlen, "%s holds another sweep (fingerprint %s; this one is %s: "
-                         "the case file, --set, --vary, --modes-only or a record file "
-                         "differ): use another -o DIR, or remove %s to start this sweep "
-                         "there", dir, id.fingerprint, p->fingerprint, dir);
-            return BP_ERR_INPUT;
-        }
-        return 0;
+    bp_sweep_id id;
+    if (bp_sweep_store_id(dir, &id, err, errlen))
+        return BP_ERR_INPUT;
+    if (strcmp(id.fingerprint, p->fingerprint)) {
+        if (!changed_record(dir, p, err, errlen))
+            snprintf(err, errlen, "%s holds another sweep (fingerprint %s; this one is %s: "
+                     "the case file, --set, --vary, --modes-only or a record file "
+                     "differ): use another -o DIR, or remove %s to start this sweep "
+                     "there", dir, id.fingerprint, p->fingerprint, dir);
+        return BP_ERR_INPUT;
     }
-    /* plan.txt */
+    return 0;
+}
+
+/* The text of plan.txt (malloc'ed, the caller frees it): fingerprint, points, case, mode,
+ * the overrides, the axes, the records with their hashes and the columns.  NULL when out
+ * of memory. */
+static char *plan_text(const bp_sweep_plan *p)
+{
     size_t cap = 4096 + (size_t)BP_SWEEP_LINE_MAX;
     for (int k = 0; k < p->n_set; ++k) cap += strlen(p->set[k]) + 16;
     for (int a = 0; a < p->n_axes; ++a) cap += strlen(p->axes[a].spec) + 160;
@@ -203,8 +203,7 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
     char *txt = malloc(cap), cols[BP_SWEEP_LINE_MAX];
     if (!txt || bp_sweep_header(p, 1, cols, sizeof cols)) {
         free(txt);
-        snprintf(err, errlen, "out of memory");
-        return BP_ERR_IO;
+        return NULL;
     }
     size_t o = (size_t)snprintf(txt, cap, "# bpsim sweep plan (the fingerprint identifies the "
                                 "sweep for --resume, --shard and merge; do not edit)\n"
@@ -221,7 +220,13 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
                               p->records[r].value);
     if (o < cap)
         snprintf(txt + o, cap - o, "columns = %s\n", cols);
-    /* plan.csv: the manifest */
+    return txt;
+}
+
+/* The text of plan.csv (malloc'ed, the caller frees it): the header point,<varied keys>
+ * and one row per point.  NULL when out of memory. */
+static char *plan_manifest(const bp_sweep_plan *p)
+{
     size_t mcap = 256, mo = 0;
     char *man = malloc(mcap);
     int bad = !man || bp_sweep_header(p, 0, man, mcap);
@@ -245,12 +250,35 @@ int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size
         mo += r;
     }
     if (bad) {
-        free(txt);
         free(man);
+        return NULL;
+    }
+    man[mo] = 0;
+    return man;
+}
+
+int bp_sweep_store_open(const char *dir, const bp_sweep_plan *p, char *err, size_t errlen)
+{
+    int pfd = bp_fs_open_dir(dir, "points", 1, err, errlen);
+    if (pfd < 0)
+        return BP_ERR_IO;
+    close(pfd);
+    FILE *have = open_read(dir, "plan.txt");
+    if (have || errno != ENOENT) {
+        if (have) fclose(have);
+        return check_same_sweep(dir, p, err, errlen);
+    }
+    char *txt = plan_text(p);
+    if (!txt) {
+        snprintf(err, errlen, "out of memory");
+        return BP_ERR_IO;
+    }
+    char *man = plan_manifest(p);
+    if (!man) {
+        free(txt);
         snprintf(err, errlen, "out of memory writing the plan");
         return BP_ERR_IO;
     }
-    man[mo] = 0;
     const char *pm[1] = {man}, *pt[1] = {txt};
     int rc = write_atomic(dir, NULL, "plan.csv", pm, 1, 0, err, errlen);
     if (!rc) rc = write_atomic(dir, NULL, "plan.txt", pt, 1, 0, err, errlen);

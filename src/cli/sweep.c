@@ -102,6 +102,122 @@ static int check_sweep_args(sweep_args *a, int loud)
     return 0;
 }
 
+/* --plan: lock DIR (shared), write its plan and say so (rank 0 only).  Returns 0 or the
+ * store's status (message printed). */
+static int write_plan_only(const bp_sweep_plan *p, const char *dir, int rank)
+{
+    if (rank != 0)
+        return 0;
+    char err[2048] = "";
+    int rc = bp_sweep_store_lock(dir, 1, err, sizeof err);
+    if (!rc) rc = bp_sweep_store_open(dir, p, err, sizeof err);
+    if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
+    else printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n",
+                p->n_points, CLI_PL(p->n_points, "point"), p->fingerprint, dir);
+    return rc;
+}
+
+/* Rank 0 before computing: lock DIR (a whole sweep owns it; shards and single points may
+ * share it), open or check the store, clean orphans and list the points to compute into
+ * *todo (malloc'ed, the caller frees it) with the counts in st.  A full sweep without
+ * --resume refuses a DIR that holds points of it.  Returns 0 or an exit status (message
+ * printed). */
+static int open_store(const sweep_args *a, const bp_sweep_plan *p, const bp_sweep_opts *o,
+                      long **todo, long *n_todo, bp_sweep_stats *st)
+{
+    char err[2048] = "";
+    int rc = bp_sweep_store_lock(o->dir, a->shard_n > 0 || a->point >= 0, err, sizeof err);
+    if (!rc) rc = bp_sweep_store_open(o->dir, p, err, sizeof err);
+    if (!rc) {
+        bp_sweep_store_clean(o->dir);
+        *todo = bp_sweep_todo(p, o, n_todo, st);
+        if (!*todo) {
+            snprintf(err, sizeof err, "out of memory listing the points");
+            rc = CLI_EXIT_NOMEM;
+        } else if (!a->resume && st->stored_before > 0 && a->shard_n == 0 && a->point < 0) {
+            snprintf(err, sizeof err, "%s already holds %ld stored points of this sweep: add "
+                     "--resume to continue it (--retry-failed also recomputes the failed "
+                     "ones), or use another -o DIR", o->dir, st->stored_before);
+            rc = CLI_EXIT_BADINPUT;
+        }
+    }
+    if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
+    return rc;
+}
+
+/* Rank 0 after computing: a full sweep assembles DIR/sweep.csv; then the one summary
+ * line (full sweep, shard or point).  workers / size: the compute processes and the MPI
+ * size, for the line.  Returns 0, 3 (some point failed) or 4 (sweep.csv not written). */
+static int finish_sweep(const sweep_args *a, const bp_sweep_plan *p, const char *dir,
+                        const bp_sweep_stats *st, int workers, int size)
+{
+    long failed = st->failed + st->skipped_failed;
+    double rate = st->wall_s > 0 ? st->run / st->wall_s : 0.0;
+    if (a->shard_n == 0 && a->point < 0) {
+        const char *dirs[1] = {dir};
+        long n_ok, n_failed, n_missing;
+        char err[2048] = "";
+        int arc = bp_sweep_assemble(1, dirs, dir, 0, &n_ok, &n_failed, &n_missing, err,
+                                    sizeof err);
+        if (arc) {
+            fprintf(stderr, "bpsim sweep: %s\n", err);
+            return CLI_EXIT_IO;
+        }
+        failed = n_failed;
+        fprintf(stderr, "bpsim: sweep %s: %ld %s (%ld resumed, %ld run, %ld failed) in "
+                "%.3g s, %.4g points/s on %d %s%s -> %s/sweep.csv\n", p->case_name,
+                st->selected, CLI_PL(st->selected, "point"),
+                st->skipped, st->run, failed, st->wall_s, rate, workers,
+                size > 1 ? "MPI compute rank" : "worker", workers == 1 ? "" : "s", dir);
+    } else if (a->shard_n) {
+        fprintf(stderr, "bpsim: sweep %s shard %d/%d: %ld %s (%ld resumed, %ld run, %ld "
+                "failed) in %.3g s -> %s/points/ (join the shards with bpsim merge)\n",
+                p->case_name, a->shard_k, a->shard_n, st->selected,
+                CLI_PL(st->selected, "point"), st->skipped, st->run, failed,
+                st->wall_s, dir);
+    } else {
+        fprintf(stderr, "bpsim: sweep %s point %ld: %s%s -> %s/points/p%08ld.csv\n",
+                p->case_name, a->point, failed ? "failed" : "ok",
+                st->skipped ? " (already stored)" : "", dir, a->point);
+    }
+    return failed ? CLI_EXIT_SOLVER : 0;
+}
+
+/* Open the store, compute the todo points on the fork pool or the MPI farm, then (rank
+ * 0) report an interruption or an error, or finish the sweep.  Returns the exit status. */
+static int compute_sweep(const sweep_args *a, const bp_sweep_plan *p, const bp_sweep_opts *o,
+                         int rank, int size)
+{
+    bp_sweep_stats st;
+    memset(&st, 0, sizeof st);
+    long n_todo = 0, *todo = NULL;
+    int rc = rank == 0 ? open_store(a, p, o, &todo, &n_todo, &st) : 0;
+    bp_sweep_mpi_bcast(&rc);
+    if (rc) {
+        free(todo);
+        return rc;
+    }
+    char err[2048] = "";
+    int workers = size > 1 ? size - 1 : (o->jobs < n_todo ? o->jobs : (int)(n_todo ? n_todo : 1));
+    rc = size > 1 ? bp_sweep_mpi_farm(p, o, todo, n_todo, &st, err, sizeof err)
+                  : bp_sweep_run_pool(p, o, todo, n_todo, &st, err, sizeof err);
+    free(todo);
+    if (rank != 0)
+        return rc;
+    if (rc >= 128) {
+        fprintf(stderr, "bpsim: sweep %s interrupted by signal %d (%s): %ld of %ld %s "
+                "stored in %s/points; run the same command with --resume to continue\n",
+                p->case_name, rc - 128, strsignal(rc - 128), st.skipped + st.run, st.selected,
+                st.selected == 1 ? "point is" : "points are", o->dir);
+        return rc;
+    }
+    if (rc) {
+        fprintf(stderr, "bpsim sweep: %s\n", err);
+        return rc;
+    }
+    return finish_sweep(a, p, o->dir, &st, workers, size);
+}
+
 static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
 {
     (void)cmd;
@@ -125,98 +241,16 @@ static int sweep_main(const cli_command *cmd, int npos, char **pos, void *args)
                        .do_fsync = a.do_fsync, .shard_k = a.shard_k, .shard_n = a.shard_n,
                        .only_point = a.point,
                        .progress = a.progress >= 0 ? a.progress : isatty(STDERR_FILENO)};
-    int rc = 0;
+    int rc;
     if (a.point >= p.n_points) {
         if (loud) fprintf(stderr, "bpsim sweep: --point %ld: the sweep has %ld %s (0 to %ld)\n",
                           a.point, p.n_points, CLI_PL(p.n_points, "point"), p.n_points - 1);
         rc = CLI_EXIT_BADINPUT;
-        goto done;
-    }
-    if (a.plan_only) {
-        if (rank == 0) {
-            rc = bp_sweep_store_lock(dir, 1, err, sizeof err);
-            if (!rc) rc = bp_sweep_store_open(dir, &p, err, sizeof err);
-            if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
-            else printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n",
-                        p.n_points, CLI_PL(p.n_points, "point"), p.fingerprint, dir);
-        }
-        goto done;
-    }
-    bp_sweep_stats st;
-    memset(&st, 0, sizeof st);
-    long n_todo = 0, *todo = NULL;
-    if (rank == 0) {
-        /* a whole sweep owns DIR; shards and single points may share it */
-        rc = bp_sweep_store_lock(dir, a.shard_n > 0 || a.point >= 0, err, sizeof err);
-        if (!rc) rc = bp_sweep_store_open(dir, &p, err, sizeof err);
-        if (!rc) {
-            bp_sweep_store_clean(dir);
-            todo = bp_sweep_todo(&p, &o, &n_todo, &st);
-            if (!todo) {
-                snprintf(err, sizeof err, "out of memory listing the points");
-                rc = CLI_EXIT_NOMEM;
-            } else if (!a.resume && st.stored_before > 0 && a.shard_n == 0 && a.point < 0) {
-                snprintf(err, sizeof err, "%s already holds %ld stored points of this sweep: add "
-                         "--resume to continue it (--retry-failed also recomputes the failed "
-                         "ones), or use another -o DIR", dir, st.stored_before);
-                rc = CLI_EXIT_BADINPUT;
-            }
-        }
-        if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
-    }
-    bp_sweep_mpi_bcast(&rc);
-    if (rc) {
-        free(todo);
-        goto done;
-    }
-    int workers = size > 1 ? size - 1 : (o.jobs < n_todo ? o.jobs : (int)(n_todo ? n_todo : 1));
-    rc = size > 1 ? bp_sweep_mpi_farm(&p, &o, todo, n_todo, &st, err, sizeof err)
-                  : bp_sweep_run_pool(&p, &o, todo, n_todo, &st, err, sizeof err);
-    free(todo);
-    if (rank != 0)
-        goto done;
-    if (rc >= 128) {
-        fprintf(stderr, "bpsim: sweep %s interrupted by signal %d (%s): %ld of %ld %s "
-                "stored in %s/points; run the same command with --resume to continue\n",
-                p.case_name, rc - 128, strsignal(rc - 128), st.skipped + st.run, st.selected,
-                st.selected == 1 ? "point is" : "points are", dir);
-        goto done;
-    }
-    if (rc) {
-        fprintf(stderr, "bpsim sweep: %s\n", err);
-        goto done;
-    }
-    long failed = st.failed + st.skipped_failed;
-    double rate = st.wall_s > 0 ? st.run / st.wall_s : 0.0;
-    if (a.shard_n == 0 && a.point < 0) {
-        const char *dirs[1] = {dir};
-        long n_ok, n_failed, n_missing;
-        int arc = bp_sweep_assemble(1, dirs, dir, 0, &n_ok, &n_failed, &n_missing, err,
-                                    sizeof err);
-        if (arc) {
-            fprintf(stderr, "bpsim sweep: %s\n", err);
-            rc = CLI_EXIT_IO;
-            goto done;
-        }
-        failed = n_failed;
-        fprintf(stderr, "bpsim: sweep %s: %ld %s (%ld resumed, %ld run, %ld failed) in "
-                "%.3g s, %.4g points/s on %d %s%s -> %s/sweep.csv\n", p.case_name, st.selected,
-                CLI_PL(st.selected, "point"),
-                st.skipped, st.run, failed, st.wall_s, rate, workers,
-                size > 1 ? "MPI compute rank" : "worker", workers == 1 ? "" : "s", dir);
-    } else if (a.shard_n) {
-        fprintf(stderr, "bpsim: sweep %s shard %d/%d: %ld %s (%ld resumed, %ld run, %ld "
-                "failed) in %.3g s -> %s/points/ (join the shards with bpsim merge)\n",
-                p.case_name, a.shard_k, a.shard_n, st.selected, CLI_PL(st.selected, "point"),
-                st.skipped, st.run, failed,
-                st.wall_s, dir);
+    } else if (a.plan_only) {
+        rc = write_plan_only(&p, dir, rank);
     } else {
-        fprintf(stderr, "bpsim: sweep %s point %ld: %s%s -> %s/points/p%08ld.csv\n",
-                p.case_name, a.point, failed ? "failed" : "ok",
-                st.skipped ? " (already stored)" : "", dir, a.point);
+        rc = compute_sweep(&a, &p, &o, rank, size);
     }
-    rc = failed ? CLI_EXIT_SOLVER : 0;
-done:
     bp_sweep_plan_free(&p);
     return rc;
 }

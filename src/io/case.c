@@ -350,112 +350,151 @@ static int in_range(const key_def *k, double v)
     return 1;
 }
 
-/* Store `value` into key k of case c.  Returns 0 or fills err. */
+/* Where a value being assigned came from, for its error messages: the file (or --set)
+ * and line, the key's full name "section.key" and its allowed range as text. */
+typedef struct {
+    const char *file;
+    int line;
+    const char *full, *range;
+    bp_case_error *err;
+} assign_ctx;
+
+/* K_STRING: value (shorter than BP_MAX_PATH) into the BP_MAX_PATH bytes at field,
+ * zero-padded.  Returns 0, or 2 with err filled. */
+static int assign_string(const assign_ctx *a, const char *value, char *field)
+{
+    size_t n = strlen(value);
+    if (n >= BP_MAX_PATH) {
+        set_err(a->err, a->file, a->line, a->full, value, "too long (%zu characters; at most %d)",
+                n, BP_MAX_PATH - 1);
+        return BP_ERR_INPUT;
+    }
+    memset(field, 0, BP_MAX_PATH);
+    memcpy(field, value, n);
+    return 0;
+}
+
+/* K_BOOL: true/yes/on/1 or false/no/off/0 (any case) into the int at field.  Returns 0,
+ * or 2 with err filled. */
+static int assign_bool(const assign_ctx *a, const char *value, int *field)
+{
+    const char *t[] = {"true", "yes", "on", "1"}, *f[] = {"false", "no", "off", "0"};
+    for (int i = 0; i < 4; ++i) {
+        if (!strcasecmp(value, t[i])) { *field = 1; return 0; }
+        if (!strcasecmp(value, f[i])) { *field = 0; return 0; }
+    }
+    set_err(a->err, a->file, a->line, a->full, value, "not a boolean (allowed: %s)", a->range);
+    return BP_ERR_INPUT;
+}
+
+/* K_ENUM: the index of value among k->names (any case) into the int at field (swing
+ * has one value: nothing is stored).  Returns 0, or 2 with err filled. */
+static int assign_enum(const assign_ctx *a, const key_def *k, const char *value, int *field)
+{
+    for (int i = 0; k->names[i]; ++i)
+        if (!strcasecmp(value, k->names[i])) {
+            if (k->names != swing_names)
+                *field = i;
+            return 0;
+        }
+    set_err(a->err, a->file, a->line, a->full, value, "unknown value (allowed: %s)", a->range);
+    return BP_ERR_INPUT;
+}
+
+/* K_LIST: comma-separated numbers, each in k's range, strictly ascending, at most
+ * BP_MAX_LIST, into arr[] and their count into *count (left alone on an error).  Returns
+ * 0, or 2 with err filled. */
+static int assign_list(const assign_ctx *a, const key_def *k, const char *value, double *arr,
+                       int *count)
+{
+    int n = 0, rc = 0, prc;
+    char msg[512];
+    char *buf = strdup(value);   /* any length: the limits are BP_MAX_LIST values */
+    if (!buf) {                  /* and, in a file, BP_MAX_LINE characters        */
+        set_err(a->err, a->file, a->line, a->full, "", "no memory for the list%s", "");
+        return BP_ERR_INPUT;
+    }
+    char *save = NULL;
+    for (char *tok = strtok_r(buf, ",", &save); tok && !rc;
+         tok = strtok_r(NULL, ",", &save)) {
+        double v;
+        if (n == BP_MAX_LIST) {
+            snprintf(msg, sizeof msg, "more than %d values", BP_MAX_LIST);
+            set_err(a->err, a->file, a->line, a->full, value, "%s", msg);
+            rc = 2;
+        } else if ((prc = parse_number(tok, 0, &v)) != 0) {
+            snprintf(msg, sizeof msg, "'%.64s%s' is %s (allowed: %s)", tok,
+                     strlen(tok) > 64 ? "..." : "",
+                     prc > 0 ? "out of range (beyond double precision)" : "not a number",
+                     a->range);
+            set_err(a->err, a->file, a->line, a->full, value, "%s", msg);
+            rc = 2;
+        } else if (!in_range(k, v)) {
+            snprintf(msg, sizeof msg, "%g is out of range (allowed: %s)", v, a->range);
+            set_err(a->err, a->file, a->line, a->full, value, "%s", msg);
+            rc = 2;
+        } else if (n && !(v > arr[n - 1])) {
+            set_err(a->err, a->file, a->line, a->full, value, "values must ascend strictly%s", "");
+            rc = 2;
+        } else {
+            arr[n++] = v;
+        }
+    }
+    free(buf);
+    if (!rc)
+        *count = n;
+    return rc;
+}
+
+/* K_DOUBLE, K_INT, K_LONG: a number in k's range (an integer for K_INT / K_LONG) into
+ * the double, int or long at field.  Returns 0, or 2 with err filled. */
+static int assign_number(const assign_ctx *a, const key_def *k, const char *value, char *field)
+{
+    double v;
+    int prc = parse_number(value, k->allow_inf, &v);
+    if (prc) {
+        set_err(a->err, a->file, a->line, a->full, value, "%s (allowed: %s)",
+                prc > 0 ? "out of range (beyond double precision)" : "not a finite number",
+                a->range);
+        return BP_ERR_INPUT;
+    }
+    if (!in_range(k, v)) {
+        set_err(a->err, a->file, a->line, a->full, value, "out of range (allowed: %s)", a->range);
+        return BP_ERR_INPUT;
+    }
+    if (k->type == K_INT || k->type == K_LONG) {
+        if (v != floor(v)) {
+            set_err(a->err, a->file, a->line, a->full, value, "not an integer (allowed: %s)",
+                    a->range);
+            return BP_ERR_INPUT;
+        }
+        if (k->type == K_INT) *(int *)field = (int)v;
+        else *(long *)field = (long)v;
+    } else {
+        *(double *)field = v;
+    }
+    return 0;
+}
+
+/* Store `value` into key k of case c (by k's type; solver.t_end_s also marks itself
+ * given).  Returns 0, or 2 with err filled naming file, line, key, value and range. */
 static int assign(bp_case *c, const key_def *k, const char *value, const char *file, int line,
                   bp_case_error *err)
 {
     char full[128], range[256];
     snprintf(full, sizeof full, "%s.%s", k->section, k->key);
     range_text(k, range, sizeof range);
+    const assign_ctx a = {file, line, full, range, err};
     char *field = (char *)c + k->offset;
-    char msg[512];
     if (k->offset == offsetof(bp_case, t_end_s))
         c->t_end_given = 1;       /* a record's default end does not override it */
     switch (k->type) {
-    case K_STRING: {
-        size_t n = strlen(value);
-        if (n >= BP_MAX_PATH) {
-            set_err(err, file, line, full, value, "too long (%zu characters; at most %d)", n,
-                    BP_MAX_PATH - 1);
-            return BP_ERR_INPUT;
-        }
-        memset(field, 0, BP_MAX_PATH);
-        memcpy(field, value, n);
-        return 0;
-    }
-    case K_BOOL: {
-        const char *t[] = {"true", "yes", "on", "1"}, *f[] = {"false", "no", "off", "0"};
-        for (int i = 0; i < 4; ++i) {
-            if (!strcasecmp(value, t[i])) { *(int *)field = 1; return 0; }
-            if (!strcasecmp(value, f[i])) { *(int *)field = 0; return 0; }
-        }
-        set_err(err, file, line, full, value, "not a boolean (allowed: %s)", range);
-        return BP_ERR_INPUT;
-    }
-    case K_ENUM:
-        for (int i = 0; k->names[i]; ++i)
-            if (!strcasecmp(value, k->names[i])) {
-                if (k->names != swing_names)    /* swing has one value: nothing to store */
-                    *(int *)field = i;
-                return 0;
-            }
-        set_err(err, file, line, full, value, "unknown value (allowed: %s)", range);
-        return BP_ERR_INPUT;
-    case K_LIST: {
-        double *arr = (double *)field;
-        int *count = (int *)((char *)c + k->count_offset);
-        int n = 0, rc = 0, prc;
-        char *buf = strdup(value);   /* any length: the limits are BP_MAX_LIST values */
-        if (!buf) {                  /* and, in a file, BP_MAX_LINE characters        */
-            set_err(err, file, line, full, "", "no memory for the list%s", "");
-            return BP_ERR_INPUT;
-        }
-        char *save = NULL;
-        for (char *tok = strtok_r(buf, ",", &save); tok && !rc;
-             tok = strtok_r(NULL, ",", &save)) {
-            double v;
-            if (n == BP_MAX_LIST) {
-                snprintf(msg, sizeof msg, "more than %d values", BP_MAX_LIST);
-                set_err(err, file, line, full, value, "%s", msg);
-                rc = 2;
-            } else if ((prc = parse_number(tok, 0, &v)) != 0) {
-                snprintf(msg, sizeof msg, "'%.64s%s' is %s (allowed: %s)", tok,
-                         strlen(tok) > 64 ? "..." : "",
-                         prc > 0 ? "out of range (beyond double precision)" : "not a number",
-                         range);
-                set_err(err, file, line, full, value, "%s", msg);
-                rc = 2;
-            } else if (!in_range(k, v)) {
-                snprintf(msg, sizeof msg, "%g is out of range (allowed: %s)", v, range);
-                set_err(err, file, line, full, value, "%s", msg);
-                rc = 2;
-            } else if (n && !(v > arr[n - 1])) {
-                set_err(err, file, line, full, value, "values must ascend strictly%s", "");
-                rc = 2;
-            } else {
-                arr[n++] = v;
-            }
-        }
-        free(buf);
-        if (!rc)
-            *count = n;
-        return rc;
-    }
-    default: {
-        double v;
-        int prc = parse_number(value, k->allow_inf, &v);
-        if (prc) {
-            set_err(err, file, line, full, value, "%s (allowed: %s)",
-                    prc > 0 ? "out of range (beyond double precision)" : "not a finite number",
-                    range);
-            return BP_ERR_INPUT;
-        }
-        if (!in_range(k, v)) {
-            set_err(err, file, line, full, value, "out of range (allowed: %s)", range);
-            return BP_ERR_INPUT;
-        }
-        if (k->type == K_INT || k->type == K_LONG) {
-            if (v != floor(v)) {
-                set_err(err, file, line, full, value, "not an integer (allowed: %s)", range);
-                return BP_ERR_INPUT;
-            }
-            if (k->type == K_INT) *(int *)field = (int)v;
-            else *(long *)field = (long)v;
-        } else {
-            *(double *)field = v;
-        }
-        return 0;
-    }
+    case K_STRING: return assign_string(&a, value, field);
+    case K_BOOL:   return assign_bool(&a, value, (int *)field);
+    case K_ENUM:   return assign_enum(&a, k, value, (int *)field);
+    case K_LIST:   return assign_list(&a, k, value, (double *)field,
+                                      (int *)((char *)c + k->count_offset));
+    default:       return assign_number(&a, k, value, field);
     }
 }
 

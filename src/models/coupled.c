@@ -152,6 +152,79 @@ static void segment(const cpl_impl *C, double dx, double dz, double *F, double *
 
 /* Evaluate the model at (t, y): the RHS into ydot (never NULL: the scratch for outputs) and
  * every shared quantity into e; with want_K the segment stiffnesses too. */
+/* The rigid cable (paper level 1): theta, theta' at y[mo], y[mo + 1] with the tension
+ * in closed form (8); fills the mass rows of ydot and e's tension, tip forces, angles and
+ * mass position from e->A, e->Az and the pivot already in e. */
+static void eval_rigid(const cpl_impl *C, int mo, const double *y, double *ydot, cpl_eval *e)
+{
+    const double mp = C->mp, g = C->g, lc = C->lc;
+    double th = y[mo], om = y[mo + 1], s = sin(th), c = cos(th);
+    double D = 1.0 + mp * (C->C * s * s + C->Cz * c * c);
+    double T = mp * (g * c + lc * om * om - e->A * s - e->Az * c) / D;   /* (8) */
+    e->s = s;
+    e->c = c;
+    e->D = D;
+    e->T = T;
+    e->Gx = T * s;
+    e->Gz = T * c;
+    e->wLdd = e->A + C->C * e->Gx;
+    e->ztdd = e->Az + C->Cz * e->Gz;
+    e->thdd = -(g * s + e->wLdd * c - e->ztdd * s) / lc;                /* (7) */
+    ydot[mo] = om;
+    ydot[mo + 1] = e->thdd;
+    e->theta = th;
+    e->theta_d = om;
+    e->X = e->wL + lc * s;
+    e->Z = e->zt + lc * c;
+    e->Xd = e->wLd + lc * c * om;
+    e->Zd = e->ztd - lc * s * om;
+}
+
+/* The spring or distributed cable: the N segments' forces (and, with want_K, their
+ * stiffness) into C's scratch, the node rows of ydot (12), the pivot forces (13) and the
+ * mass's position and angle into e, from e->A, e->Az and the pivot already in e. */
+static void eval_chain(cpl_impl *C, const double *y, double *ydot, int want_K, cpl_eval *e)
+{
+    const double g = C->g;
+    double px = e->wL, pz = e->zt;
+    for (int i = 0; i < C->N; ++i) {
+        int o = C->noff[i];
+        double xi = y[o], zi = C->Zs[i] + y[o + 1];
+        segment(C, xi - px, zi - pz, C->segF + 2 * i, want_K ? C->segK + 4 * i : NULL,
+                C->segT + i);
+        px = xi;
+        pz = zi;
+    }
+    for (int i = 0; i < C->N; ++i) {                                   /* (12) */
+        int o = C->noff[i];
+        const double *Fi = C->segF + 2 * i;
+        double Fn[2] = {0.0, 0.0};
+        if (i + 1 < C->N) {
+            Fn[0] = C->segF[2 * i + 2];
+            Fn[1] = C->segF[2 * i + 3];
+        }
+        ydot[o] = y[o + 2];
+        ydot[o + 1] = y[o + 3];
+        ydot[o + 2] = (Fn[0] - Fi[0]) / C->mnode[i];
+        ydot[o + 3] = g + (Fn[1] - Fi[1]) / C->mnode[i];
+    }
+    e->T = C->segT[0];
+    e->Gx = (C->segF[0] - C->m0 * e->A) / (1.0 + C->C * C->m0);         /* (13) */
+    e->Gz = (C->segF[1] + C->m0 * g - C->m0 * e->Az) / (1.0 + C->Cz * C->m0);
+    int oN = C->noff[C->N - 1];
+    e->X = y[oN];
+    e->Z = C->Zs[C->N - 1] + y[oN + 1];
+    e->Xd = y[oN + 2];
+    e->Zd = y[oN + 3];
+    double rx = e->X - e->wL, rz = e->Z - e->zt;
+    double rxd = e->Xd - e->wLd, rzd = e->Zd - e->ztd, r2 = rx * rx + rz * rz;
+    e->theta = atan2(rx, rz);
+    e->theta_d = r2 > 0.0 ? (rxd * rz - rx * rzd) / r2 : 0.0;
+}
+
+/* The whole right-hand side at (t, y) into ydot, and everything the Jacobian and the
+ * outputs share into e (zeroed first): the base, the beam and bar modes without the cable
+ * loads, the pivot, the cable (rigid or chain), then the tip loads Gx, Gz on the modes. */
 static void evaluate(bp_model *m, double t, const double *y, double *ydot, int want_K,
                      cpl_eval *e)
 {
@@ -169,65 +242,10 @@ static void evaluate(bp_model *m, double t, const double *y, double *ydot, int w
         for (int k = 0; k < C->na; ++k)
             e->Az += C->phiA[k] * ydot[C->ab.off + 2 * k + 1];
     }
-    const double mp = C->mp, g = C->g, lc = C->lc;
-    int mo = m->layout.off[BP_BLK_MASS];
-    if (C->cable == BP_CABLE_RIGID) {
-        double th = y[mo], om = y[mo + 1], s = sin(th), c = cos(th);
-        double D = 1.0 + mp * (C->C * s * s + C->Cz * c * c);
-        double T = mp * (g * c + lc * om * om - e->A * s - e->Az * c) / D;   /* (8) */
-        e->s = s;
-        e->c = c;
-        e->D = D;
-        e->T = T;
-        e->Gx = T * s;
-        e->Gz = T * c;
-        e->wLdd = e->A + C->C * e->Gx;
-        e->ztdd = e->Az + C->Cz * e->Gz;
-        e->thdd = -(g * s + e->wLdd * c - e->ztdd * s) / lc;                /* (7) */
-        ydot[mo] = om;
-        ydot[mo + 1] = e->thdd;
-        e->theta = th;
-        e->theta_d = om;
-        e->X = e->wL + lc * s;
-        e->Z = e->zt + lc * c;
-        e->Xd = e->wLd + lc * c * om;
-        e->Zd = e->ztd - lc * s * om;
-    } else {
-        double px = e->wL, pz = e->zt;
-        for (int i = 0; i < C->N; ++i) {
-            int o = C->noff[i];
-            double xi = y[o], zi = C->Zs[i] + y[o + 1];
-            segment(C, xi - px, zi - pz, C->segF + 2 * i, want_K ? C->segK + 4 * i : NULL,
-                    C->segT + i);
-            px = xi;
-            pz = zi;
-        }
-        for (int i = 0; i < C->N; ++i) {                                   /* (12) */
-            int o = C->noff[i];
-            const double *Fi = C->segF + 2 * i;
-            double Fn[2] = {0.0, 0.0};
-            if (i + 1 < C->N) {
-                Fn[0] = C->segF[2 * i + 2];
-                Fn[1] = C->segF[2 * i + 3];
-            }
-            ydot[o] = y[o + 2];
-            ydot[o + 1] = y[o + 3];
-            ydot[o + 2] = (Fn[0] - Fi[0]) / C->mnode[i];
-            ydot[o + 3] = g + (Fn[1] - Fi[1]) / C->mnode[i];
-        }
-        e->T = C->segT[0];
-        e->Gx = (C->segF[0] - C->m0 * e->A) / (1.0 + C->C * C->m0);         /* (13) */
-        e->Gz = (C->segF[1] + C->m0 * g - C->m0 * e->Az) / (1.0 + C->Cz * C->m0);
-        int oN = C->noff[C->N - 1];
-        e->X = y[oN];
-        e->Z = C->Zs[C->N - 1] + y[oN + 1];
-        e->Xd = y[oN + 2];
-        e->Zd = y[oN + 3];
-        double rx = e->X - e->wL, rz = e->Z - e->zt;
-        double rxd = e->Xd - e->wLd, rzd = e->Zd - e->ztd, r2 = rx * rx + rz * rz;
-        e->theta = atan2(rx, rz);
-        e->theta_d = r2 > 0.0 ? (rxd * rz - rx * rzd) / r2 : 0.0;
-    }
+    if (C->cable == BP_CABLE_RIGID)
+        eval_rigid(C, m->layout.off[BP_BLK_MASS], y, ydot, e);
+    else
+        eval_chain(C, y, ydot, want_K, e);
     for (int j = 0; j < C->n; ++j)
         ydot[C->fb.off + 2 * j + 1] += C->tip_over_N[j] * e->Gx;           /* (3) */
     for (int k = 0; k < C->na; ++k)
