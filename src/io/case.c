@@ -49,6 +49,7 @@ static const char *const model_names[] = {"linear", "cable", "axial", "delayed",
                                           NULL};
 static const char *const method_names[] = {"bdf", "adams", "exact", "erk", "auto", NULL};
 static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
+static const char *const errnorm_names[] = {"component", "response", NULL};
 static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
 static const char *const swing_names[] = {"prescribed", NULL};
@@ -196,6 +197,11 @@ static const key_def keys[] = {
      "CVODE relative tolerance"},
     {"solver", "atol", K_DOUBLE, F(atol), 0, POS(0, 1.0), NULL, "m (modal units)",
      "CVODE absolute tolerance"},
+    {"solver", "error_norm", K_ENUM, F(error_norm), 0, RANGE(0, 1), errnorm_names, "-",
+     "component | response: the step's error measured per coordinate, rtol |y_i| + atol "
+     "(the integrators' standard), or relative to the size of the response, rtol "
+     "max(|y_i|, S_g) + atol with S_g the running maximum of the coordinate's group "
+     "(docs/solvers.md)"},
     {"solver", "t_end_s", K_DOUBLE, F(t_end_s), 0, POS(0, 1e6), NULL, "s", "end of the run"},
     {"solver", "max_steps", K_LONG, F(max_steps), 0, RANGE(1, 1e12), NULL, "-",
      "CVODE step limit per output interval"},
@@ -273,6 +279,7 @@ void bp_case_defaults(bp_case *c)
     c->swing_amplitude_rad = 1.0;
     c->method = BP_METHOD_BDF;
     c->linear_solver = BP_LS_AUTO;
+    c->error_norm = BP_ERRNORM_COMPONENT;
     c->erk_order = 8;
     c->rtol = 1e-8;
     c->atol = 1e-12;
@@ -1384,6 +1391,7 @@ void bp_case_error_print(const bp_case_error *err, FILE *out)
 const char *bp_model_name(bp_model_type t) { return model_names[t]; }
 const char *bp_method_name(bp_method m) { return method_names[m]; }
 const char *bp_linsolver_name(bp_linsolver l) { return ls_names[l]; }
+const char *bp_error_norm_name(bp_error_norm e) { return errnorm_names[e]; }
 
 /* Markdown table cell: '|' must be escaped. */
 static void md_cell(FILE *out, const char *text)

@@ -23,6 +23,9 @@ typedef enum { BP_MODEL_LINEAR, BP_MODEL_CABLE, BP_MODEL_AXIAL, BP_MODEL_DELAYED
 typedef enum { BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_EXACT, BP_METHOD_ERK,
                BP_METHOD_AUTO } bp_method;
 typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
+/* solver.error_norm: the integrators' standard per-component weights, or weights relative
+ * to the size of the response (src/ode/errweight.h, docs/solvers.md) */
+typedef enum { BP_ERRNORM_COMPONENT, BP_ERRNORM_RESPONSE } bp_error_norm;
 typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
 typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
 typedef enum { BP_ANGLE_THETA, BP_ANGLE_PHI } bp_delayed_angle;
@@ -71,6 +74,7 @@ typedef struct bp_case_s {
     /* [solver] */
     bp_method method;
     bp_linsolver linear_solver;
+    bp_error_norm error_norm;
     int erk_order;                   /* ERK: 4, 6 or 8                                    */
     double rtol, atol, t_end_s, max_step_s;
     long max_steps;
@@ -170,6 +174,7 @@ double bp_case_record_scale(const bp_case *c, int fmt);
 const char *bp_model_name(bp_model_type t);
 const char *bp_method_name(bp_method m);
 const char *bp_linsolver_name(bp_linsolver l);
+const char *bp_error_norm_name(bp_error_norm e);
 const char *bp_gravity_name(int gravity);
 
 #endif

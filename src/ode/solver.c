@@ -22,6 +22,7 @@ bp_solver_opts bp_solver_opts_from_case(const bp_case *c)
 {
     bp_solver_opts o = {.method = c->method, .erk_order = c->erk_order,
                         .linear_solver = c->linear_solver, .rtol = c->rtol, .atol = c->atol,
+                        .error_norm = c->error_norm,
                         .max_steps = c->max_steps, .max_step_s = c->max_step_s};
     return o;
 }
@@ -70,6 +71,11 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
 int bp_solver_dky(bp_solver *s, double t, int k, double *out)
 {
     return s->type->dky(s->impl, t, k, out);
+}
+
+int bp_solver_error_weights(bp_solver *s, double *w)
+{
+    return s->type->error_weights(s->impl, w);
 }
 
 void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st)

@@ -10,6 +10,7 @@
 
 #include "io/case.h"
 #include "ode/jacpattern.h"
+#include "ode/layout.h"
 
 /* dy/dt = rhs(t, y); returns 0, > 0 for a recoverable error, < 0 for a fatal one. */
 typedef int (*bp_rhs_fn)(double t, const double *y, double *ydot, void *user);
@@ -32,6 +33,10 @@ typedef struct {
                                       imaginary axis, beta / omega (0: no limit)       */
     bp_linsolver linear_solver;    /* AUTO picks by size                            */
     double rtol, atol;
+    bp_error_norm error_norm;      /* COMPONENT: the integrators' standard weights;
+                                      RESPONSE: relative to the response, errweight.h */
+    const bp_layout *layout;       /* the model's state layout (owned by the model):
+                                      the groups of error_norm = response            */
     long max_steps;
     double max_step_s;             /* 0: no limit                                   */
 } bp_solver_opts;
@@ -74,6 +79,9 @@ int bp_solver_advance(bp_solver *s, double tout, int one_step, double *t_reached
 /* Interpolated y (k = 0) or its k-th derivative at t within the last step (CVodeGetDky,
  * ERKStepGetDky). */
 int bp_solver_dky(bp_solver *s, double t, int k, double *out);
+/* The n error weights the integrator used for its last step, w_i = 1 / (rtol |y_i| +
+ * atol) or those of solver.error_norm = response (errweight.h); 0 or a SUNDIALS flag. */
+int bp_solver_error_weights(bp_solver *s, double *w);
 void bp_solver_get_stats(const bp_solver *s, bp_solver_stats *st);
 void bp_solver_free(bp_solver *s);
 /* 1 when the solver's dense output is of lower order than its steps, so a driver that

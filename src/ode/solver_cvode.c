@@ -8,6 +8,7 @@
  * (AMD ordering, whole pattern rewritten on every call, docs/models.md §8). */
 #include "ode/steptype.h"
 
+#include "ode/errweight.h"
 #include "ode/nvfast.h"
 #include "ode/sunutil.h"
 
@@ -49,6 +50,8 @@ typedef struct {
     int poisoned;                  /* the breaker tripped: every evaluation now fails    */
     double max_step_s;             /* the step limit set (0: none), for the hints        */
     long max_steps;
+    bp_errweight *ew;              /* error_norm = response (NULL: CVODE's own weights);
+                                      its maxima survive CVodeReInit within a run        */
 } cv_solver;
 
 static void flag_name(int flag, char *buf, size_t len)
@@ -129,6 +132,26 @@ int bp_solver_auto_klu(const bp_jacpattern *p)
     return p->n > BP_AUTO_DENSE_MAX;     /* the density does not change it: solver.h */
 }
 
+/* CVEwtFn for error_norm = response (errweight.h); CVODE passes the user data. */
+static int ewt_adapter(N_Vector y, N_Vector ewt, void *user)
+{
+    cv_solver *s = user;
+    return bp_errweight_eval(s->ew, N_VGetArrayPointer(y), N_VGetArrayPointer(ewt));
+}
+
+/* The tolerances of o: CVODE's scalar ones, or the response weights (maxima zero). */
+static int set_tolerances(cv_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
+{
+    if (bp_errweight_prepare(&s->ew, o->error_norm, o->layout, s->ode.n, o->rtol, o->atol,
+                             err, errlen))
+        return -1;
+    if (s->ew)
+        return check_flag(CVodeWFtolerances(s->cvode, ewt_adapter), "CVodeWFtolerances", err,
+                          errlen);
+    return check_flag(CVodeSStolerances(s->cvode, o->rtol, o->atol), "CVodeSStolerances", err,
+                      errlen);
+}
+
 static int resolve_klu(bp_linsolver ls, const bp_jacpattern *p)
 {
     return ls == BP_LS_KLU || (ls == BP_LS_AUTO && bp_solver_auto_klu(p));
@@ -178,8 +201,7 @@ static int cv_create(const bp_ode *ode, const bp_solver_opts *o, double t0, cons
         goto fail;
     if ((rc = check_flag(CVodeSetUserData(s->cvode, s), "CVodeSetUserData", err, errlen)))
         goto fail;
-    if ((rc = check_flag(CVodeSStolerances(s->cvode, o->rtol, o->atol), "CVodeSStolerances",
-                         err, errlen)))
+    if ((rc = set_tolerances(s, o, err, errlen)))
         goto fail;
     if ((rc = check_flag(CVodeSetMaxNumSteps(s->cvode, o->max_steps), "CVodeSetMaxNumSteps",
                          err, errlen)))
@@ -374,6 +396,17 @@ static int cv_dky(void *impl, double t, int k, double *out)
     return flag;
 }
 
+static int cv_error_weights(void *impl, double *w)
+{
+    cv_solver *s = impl;
+    N_Vector v = N_VMake_Serial(s->ode.n, w, s->ctx);
+    if (!v)
+        return -1;
+    int flag = CVodeGetErrWeights(s->cvode, v);
+    N_VDestroy(v);
+    return flag;
+}
+
 static void cv_get_stats(const void *impl, bp_solver_stats *st)
 {
     const cv_solver *s = impl;
@@ -392,6 +425,7 @@ static void cv_free(void *impl)
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
+    bp_errweight_free(s->ew);
     free(s->slot_vals);
     free(s->pat_colptr);
     free(s->pat_rowind);
@@ -449,8 +483,7 @@ static int cv_reset(cv_solver *s, const bp_ode *ode, const bp_solver_opts *o, do
     memcpy(N_VGetArrayPointer(s->y), y0, (size_t)ode->n * sizeof(double));
     int rc;
     if ((rc = check_flag(CVodeReInit(s->cvode, t0, s->y), "CVodeReInit", err, errlen)) ||
-        (rc = check_flag(CVodeSStolerances(s->cvode, o->rtol, o->atol), "CVodeSStolerances",
-                         err, errlen)) ||
+        (rc = set_tolerances(s, o, err, errlen)) ||
         (rc = check_flag(CVodeSetMaxNumSteps(s->cvode, o->max_steps), "CVodeSetMaxNumSteps",
                          err, errlen)) ||
         /* 0 restores the default (no limit) */
@@ -477,6 +510,7 @@ const bp_step_type bp_step_cvode = {
     .set_stop = cv_set_stop,
     .advance = cv_advance,
     .dky = cv_dky,
+    .error_weights = cv_error_weights,
     .get_stats = cv_get_stats,
     .recycle = cv_recycle,
     .destroy = cv_free,

@@ -12,6 +12,7 @@
  * values and slopes, as with CVODE. */
 #include "ode/steptype.h"
 
+#include "ode/errweight.h"
 #include "ode/nvfast.h"
 #include "ode/sunutil.h"
 
@@ -44,6 +45,8 @@ typedef struct {
     bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
     long nonfinite;                /* non-finite derivatives seen (rhs_adapter)         */
     double nonfinite_t0_s;         /* the earliest of them                              */
+    bp_errweight *ew;              /* error_norm = response (NULL: ARKODE's own weights);
+                                      its maxima survive ERKStepReInit within a run      */
 } erk_solver;
 
 /* The built-in table of each order: the 8th-order pair is the only one ARKODE 6.4 ships;
@@ -97,6 +100,26 @@ static int stable_step(N_Vector y, realtype t, realtype *h_stab, void *user)
     return 0;
 }
 
+/* ARKEwtFn for error_norm = response (errweight.h); ARKODE passes the user data. */
+static int ewt_adapter(N_Vector y, N_Vector ewt, void *user)
+{
+    erk_solver *s = user;
+    return bp_errweight_eval(s->ew, N_VGetArrayPointer(y), N_VGetArrayPointer(ewt));
+}
+
+/* The tolerances of o: ARKODE's scalar ones, or the response weights (maxima zero). */
+static int set_tolerances(erk_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
+{
+    if (bp_errweight_prepare(&s->ew, o->error_norm, o->layout, s->ode.n, o->rtol, o->atol,
+                             err, errlen))
+        return -1;
+    if (s->ew)
+        return check_flag(ERKStepWFtolerances(s->ark, ewt_adapter), "ERKStepWFtolerances",
+                          err, errlen);
+    return check_flag(ERKStepSStolerances(s->ark, o->rtol, o->atol), "ERKStepSStolerances",
+                      err, errlen);
+}
+
 /* Tolerances, limits and the table: set at creation and again when recycled. */
 static int set_options(erk_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
 {
@@ -112,8 +135,7 @@ static int set_options(erk_solver *s, const bp_solver_opts *o, char *err, size_t
     if (o->omega_max_rad_s > 0.0 && bp_solver_erk_stability(o->erk_order, &beta, &stages) == 0)
         s->h_stab_s = beta / o->omega_max_rad_s;
     if ((rc = check_flag(ERKStepSetTableNum(s->ark, id), "ERKStepSetTableNum", err, errlen)) ||
-        (rc = check_flag(ERKStepSStolerances(s->ark, o->rtol, o->atol), "ERKStepSStolerances",
-                         err, errlen)) ||
+        (rc = set_tolerances(s, o, err, errlen)) ||
         (rc = check_flag(ERKStepSetMaxNumSteps(s->ark, o->max_steps), "ERKStepSetMaxNumSteps",
                          err, errlen)) ||
         (rc = check_flag(ERKStepSetMaxErrTestFails(s->ark, ERK_MAX_ERR_FAILS),
@@ -136,6 +158,7 @@ static void erk_free(void *impl)
     erk_solver *s = impl;
     if (!s)
         return;
+    bp_errweight_free(s->ew);
     if (s->ark) ERKStepFree(&s->ark);
     if (s->y) N_VDestroy(s->y);
     if (s->ctx) SUNContext_Free(&s->ctx);
@@ -292,6 +315,17 @@ static int erk_dky(void *impl, double t, int k, double *out)
     return flag;
 }
 
+static int erk_error_weights(void *impl, double *w)
+{
+    erk_solver *s = impl;
+    N_Vector v = N_VMake_Serial(s->ode.n, w, s->ctx);
+    if (!v)
+        return -1;
+    int flag = ERKStepGetErrWeights(s->ark, v);
+    N_VDestroy(v);
+    return flag;
+}
+
 static void erk_get_stats(const void *impl, bp_solver_stats *st)
 {
     const erk_solver *s = impl;
@@ -327,6 +361,7 @@ const bp_step_type bp_step_erk = {
     .set_stop = erk_set_stop,
     .advance = erk_advance,
     .dky = erk_dky,
+    .error_weights = erk_error_weights,
     .get_stats = erk_get_stats,
     .recycle = erk_recycle,
     .destroy = erk_free,

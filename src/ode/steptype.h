@@ -22,6 +22,8 @@ typedef struct {
     int (*advance)(void *impl, double tout, int one_step, double *t_reached, double *y,
                    char *err, size_t errlen);
     int (*dky)(void *impl, double t, int k, double *out);
+    /* the error weights of the last step (CVodeGetErrWeights, ERKStepGetErrWeights) */
+    int (*error_weights)(void *impl, double *w);
     void (*get_stats)(const void *impl, bp_solver_stats *st);
     /* put impl in the state create() leaves a new one in, for the new problem at
      * (t0, y0); 0 when done, non-zero when impl cannot serve it (then it is freed) */

@@ -310,11 +310,13 @@ static int run_ode(run_ctx *x, const bp_solver_opts *opts, bp_solver_slot *slot)
     return rc;
 }
 
-/* The integrator options of this run: the case's, with solver.method = auto resolved
- * and the highest modal frequency for ERK's stability limit (methodpick.h). */
+/* The integrator options of this run: the case's, with solver.method = auto resolved,
+ * the highest modal frequency for ERK's stability limit (methodpick.h) and the model's
+ * state layout (the groups of solver.error_norm = response, errweight.h). */
 static bp_solver_opts run_solver_opts(const bp_case *c, bp_model *m)
 {
     bp_solver_opts opts = bp_solver_opts_from_case(c);
+    opts.layout = &m->layout;             /* the groups of error_norm = response */
     if (c->method == BP_METHOD_AUTO || c->method == BP_METHOD_ERK) {
         bp_method_estimate me;
         if (bp_method_estimate_run(c, m, &me) == 0) {
@@ -616,6 +618,7 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
                             r->stats.linear_solver ? r->stats.linear_solver : "none");
     cJSON_AddNumberToObject(s, "rtol", c->rtol);
     cJSON_AddNumberToObject(s, "atol", c->atol);
+    cJSON_AddStringToObject(s, "error_norm", bp_error_norm_name(c->error_norm));
     cJSON_AddNumberToObject(s, "states", m->layout.n);
     cJSON_AddNumberToObject(s, "steps", (double)r->stats.steps);
     cJSON_AddNumberToObject(s, "rhs_evals", (double)r->stats.rhs_evals);
