@@ -18,7 +18,7 @@
  *    once on the record.
  * 5. The delayed and coupled models (their cable, axial, mass and chain groups): a response
  *    run at rtol 1e-10 agrees with a component run at rtol 1e-12 to 200 rtol max|response|
- *    (test_linear.c's bound; measured 30-60 rtol: the flexural group's maximum holds the
+ *    (test_linear.c's bound; measured 60-100 rtol: the flexural group's maximum holds the
  *    base's rigid translation, larger than the pivot's elastic motion). */
 #include <math.h>
 #include <stdio.h>

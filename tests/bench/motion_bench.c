@@ -2,13 +2,16 @@
  * case (cases/record.ini: 40 s at 0.005 s, 8000 samples, the paper's structure, 10 modes)
  *   1. on the linear model's exact path (Nigam-Jennings, pwexact.c): bp_run wall time,
  *      target < 10 ms;
- *   2. on CVODE (BDF, rtol 1e-8, the case's settings) against the same run with the
- *      paper's damped sine (base.motion = sine, a_b 1 cm, 0.4 Hz, 0.3 1/s), target ratio
- *      < 2;
+ *   2. on CVODE (BDF, rtol 1e-8, atol 1e-12) against the same run with the paper's damped
+ *      sine (base.motion = sine, a_b 1 cm, 0.4 Hz, 0.3 1/s), target ratio < 2, with each
+ *      error norm (solver.error_norm = component and response, docs/solvers.md), and the
+ *      error each run achieves against the exact path (max |wL - exact| and |yp - exact|
+ *      over max |wL|, max |yp|), so that a faster but less accurate run shows as such;
  * over t = 0..40 s with output every 0.01 s.  Best of K interleaved repetitions (model
  * built outside the timing, as in summary.json's wall_time_s).  Prints a Markdown section.
  *
  *   motion_bench [CASE_DIR] [--reps K] */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,12 +20,15 @@
 #include "models/model.h"
 #include "run/run.h"
 
-static int load(const char *path, int sine, int exact, bp_case *c)
+static int load(const char *path, int sine, int exact, int response, bp_case *c)
 {
-    const char *set[8];
+    const char *set[10];
     int n = 0;
     set[n++] = "solver.t_end_s=40";
+    if (response > 1)
+        set[n++] = "solver.rtol=1e-9";
     set[n++] = exact ? "solver.method=exact" : "solver.method=bdf";
+    set[n++] = response ? "solver.error_norm=response" : "solver.error_norm=component";
     if (sine) {
         set[n++] = "base.motion=sine";
         set[n++] = "base.amplitude_m=0.01";
@@ -37,8 +43,32 @@ static int load(const char *path, int sine, int exact, bp_case *c)
     return 0;
 }
 
-/* bp_run's wall time (s) and steps of one run. */
-static double timed(const bp_case *c, long *steps)
+static int col(const bp_table *t, const char *name)
+{
+    for (int k = 0; k < t->ncols; ++k)
+        if (!strcmp(t->names[k], name))
+            return k;
+    return -1;
+}
+
+/* max |a - b| of a column over max |b| (INFINITY: tables that do not match). */
+static double rel_diff(const bp_table *a, const bp_table *b, const char *name)
+{
+    int ca = col(a, name), cb = col(b, name);
+    double e = 0.0, s = 0.0;
+    if (ca < 0 || cb < 0 || a->nrows != b->nrows)
+        return INFINITY;
+    for (long i = 0; i < a->nrows; ++i) {
+        e = fmax(e, fabs(bp_table_at(a, i, ca) - bp_table_at(b, i, cb)));
+        s = fmax(s, fabs(bp_table_at(b, i, cb)));
+    }
+    return s > 0.0 ? e / s : INFINITY;
+}
+
+/* bp_run's wall time (s) and steps of one run; with ref, the wL and yp errors against it
+ * (relative to their peaks); with keep, the history is moved there. */
+static double timed(const bp_case *c, long *steps, const bp_run_result *ref, double *e_wl,
+                    double *e_yp, bp_run_result *keep)
 {
     bp_model *m = NULL;
     char err[1024];
@@ -51,9 +81,39 @@ static double timed(const bp_case *c, long *steps)
     double w = rc ? -1.0 : r.wall_s;
     if (steps) *steps = r.stats.steps;
     if (rc) fprintf(stderr, "motion_bench: %s\n", err);
-    bp_run_result_free(&r);
+    if (!rc && ref) {
+        *e_wl = rel_diff(&r.history, &ref->history, "wL_m");
+        *e_yp = rel_diff(&r.history, &ref->history, "yp_m");
+    }
+    if (!rc && keep)
+        *keep = r;
+    else
+        bp_run_result_free(&r);
     bp_model_free(m);
     return w;
+}
+
+/* One CVODE configuration: the case, its exact reference, and what was measured. */
+typedef struct {
+    bp_case c;
+    const bp_run_result *ref;
+    double best_s, e_wl, e_yp;
+    long steps;
+} bench_run;
+
+static int measure(bench_run *b)
+{
+    double w = timed(&b->c, &b->steps, b->ref, &b->e_wl, &b->e_yp, NULL);
+    if (w < 0)
+        return -1;
+    if (w < b->best_s) b->best_s = w;
+    return 0;
+}
+
+static void print_row(const char *what, const bench_run *b)
+{
+    printf("| %s | %ld | %.1f ms | %.2f us | %.1e | %.1e |\n", what, b->steps, 1e3 * b->best_s,
+           1e6 * b->best_s / (double)b->steps, b->e_wl, b->e_yp);
 }
 
 int main(int argc, char **argv)
@@ -66,32 +126,55 @@ int main(int argc, char **argv)
     }
     char path[1024];
     snprintf(path, sizeof path, "%s/record.ini", dir);
-    bp_case rx, rb, sb;
-    if (load(path, 0, 1, &rx) || load(path, 0, 0, &rb) || load(path, 1, 0, &sb))
+    bp_case rx, sx;
+    bp_run_result ref_r, ref_s;   /* the exact paths: the references of the errors */
+    if (load(path, 0, 1, 0, &rx) || load(path, 1, 1, 0, &sx) ||
+        timed(&sx, NULL, NULL, NULL, NULL, &ref_s) < 0)
         return 1;
-    double best_x = 1e30, best_r = 1e30, best_s = 1e30;
-    long steps_r = 0, steps_s = 0;
+    double best_x = 1e30;
+    /* record, sine with component; record, sine with response; record with response at
+     * rtol 1e-9 (about the sine's component error) */
+    bench_run b[5];
+    for (int k = 0; k < 5; ++k) {
+        b[k].ref = k % 2 ? &ref_s : &ref_r;
+        b[k].best_s = 1e30;
+        if (load(path, k % 2, 0, k / 2, &b[k].c))
+            return 1;
+    }
     for (int k = 0; k < reps; ++k) {
-        double x = timed(&rx, NULL), r = timed(&rb, &steps_r), s = timed(&sb, &steps_s);
-        if (x < 0 || r < 0 || s < 0)
+        double x = timed(&rx, NULL, NULL, NULL, NULL, k == 0 ? &ref_r : NULL);
+        if (x < 0)
             return 1;
         if (x < best_x) best_x = x;
-        if (r < best_r) best_r = r;
-        if (s < best_s) best_s = s;
+        for (int j = 0; j < 5; ++j)
+            if (measure(&b[j]))
+                return 1;
     }
     printf("## Base motion: a 40 s record at 0.005 s (cases/record.ini)\n\n");
-    printf("Best of %d interleaved runs, bp_run wall time (tests/bench/motion_bench.c).\n\n", reps);
+    printf("Best of %d interleaved runs, bp_run wall time (tests/bench/motion_bench.c). "
+           "Errors: max |wL - exact| / max |wL| and the same for yp, against the exact "
+           "path (Nigam-Jennings for the record, the closed form for the sine).\n\n", reps);
     printf("| run | wall time | target | met |\n|---|---|---|---|\n");
     printf("| record, linear exact path (Nigam-Jennings, 8000 samples, 10 modes) | %.2f ms | < 10 ms | %s |\n",
            1e3 * best_x, best_x < 0.010 ? "yes" : "no");
-    printf("| record, CVODE BDF rtol 1e-8 (%ld steps, %.2f us/step) | %.1f ms | | |\n", steps_r,
-           1e6 * best_r / (double)steps_r, 1e3 * best_r);
-    printf("| paper sine, same structure and settings (%ld steps, %.2f us/step) | %.1f ms | | |\n",
-           steps_s, 1e6 * best_s / (double)steps_s, 1e3 * best_s);
-    printf("| ratio record / sine on CVODE | %.2f | < 2 | %s |\n", best_r / best_s,
-           best_r / best_s < 2.0 ? "yes" : "no");
-    printf("| of which steps (record / sine) | %.2f | | |\n", (double)steps_r / (double)steps_s);
-    printf("| and cost per step (record / sine) | %.2f | | |\n",
-           (best_r / (double)steps_r) / (best_s / (double)steps_s));
+    for (int n = 0; n < 2; ++n) {
+        const bench_run *r = &b[2 * n], *s = &b[2 * n + 1];
+        double ratio = r->best_s / s->best_s;
+        printf("| ratio record / sine on CVODE BDF rtol 1e-8, error_norm = %s (steps %.2f) | "
+               "%.2f | < 2 | %s |\n", n ? "response" : "component",
+               (double)r->steps / (double)s->steps, ratio, ratio < 2.0 ? "yes" : "no");
+    }
+    printf("| at about equal error: record (response, rtol 1e-9) / sine (component, rtol 1e-8) "
+           "(steps %.2f) | %.2f | | |\n", (double)b[4].steps / (double)b[1].steps,
+           b[4].best_s / b[1].best_s);
+    printf("\n| CVODE BDF, atol 1e-12 (rtol 1e-8 unless said) | steps | wall time | per step | wL error | "
+           "yp error |\n|---|---|---|---|---|---|\n");
+    static const char *const name[5] = {"record, error_norm = component",
+        "paper sine, error_norm = component", "record, error_norm = response",
+        "paper sine, error_norm = response", "record, error_norm = response, rtol 1e-9"};
+    for (int k = 0; k < 5; ++k)
+        print_row(name[k], &b[k]);
+    bp_run_result_free(&ref_r);
+    bp_run_result_free(&ref_s);
     return 0;
 }
