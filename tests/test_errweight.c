@@ -205,8 +205,8 @@ static void reinit_keeps(bp_method method, bp_solver_slot *slot)
                         .rtol = 1e-6, .atol = 1e-12, .error_norm = BP_ERRNORM_RESPONSE,
                         .layout = &L, .max_steps = 100000};
     const double y0[2] = {1.0, 0.5};
-    double y[2], w[2], t = 0.0;
-    char err[512] = "", msg[200];
+    double y[2] = {0.0, 0.0}, w[2], t = 0.0;
+    char err[512] = "", msg[800];
     bp_solver *s = NULL;
     for (int run = 0; run < 2; ++run) {    /* the second run recycles the first's solver */
         double e = 1.0;
@@ -219,7 +219,7 @@ static void reinit_keeps(bp_method method, bp_solver_slot *slot)
             e = fmax(fabs(w[0] * (1e-6 * 1.0 + 1e-12) - 1.0),
                      fabs(w[1] * (1e-6 * 0.5 + 1e-12) - 1.0));
         snprintf(msg, sizeof msg, "%s, run %d: the weights after a re-init at t = 3 s keep the "
-                 "maxima of t = 0 (y(3) = %.3g, %.3g)%s%s", bp_method_name(method), run + 1,
+                 "maxima of t = 0 (y(3) = %.3g, %.3g)%s%.300s", bp_method_name(method), run + 1,
                  y[0], y[1], err[0] ? ": " : "", err);
         CHECK_ABS(msg, e, 0.0, 1e-13);
         bp_solver_release(slot, s, 1);
