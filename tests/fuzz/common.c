@@ -35,6 +35,16 @@
 /* every helper is static (one translation unit) and not every target uses all of them */
 #define BP_FUZZ_FN static __attribute__((unused))
 
+/* The libFuzzer entry point of a target, calling its one-input function fn; none when
+ * tests/test_fuzz_regressions.c includes every target (BP_FUZZ_NO_LIBFUZZER). */
+#ifndef BP_FUZZ_NO_LIBFUZZER
+#define BP_FUZZ_ENTRY(fn)                                                              \
+    int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);                      \
+    int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) { return fn(data, size); }
+#else
+#define BP_FUZZ_ENTRY(fn)
+#endif
+
 __attribute__((format(printf, 1, 2), noreturn))
 BP_FUZZ_FN void bp_fuzz_fail(const char *fmt, ...)
 {

@@ -60,10 +60,4 @@ static int bp_fuzz_vary_one(const uint8_t *data, size_t size)
     return 0;
 }
 
-#ifndef BP_FUZZ_NO_LIBFUZZER
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
-{
-    return bp_fuzz_vary_one(data, size);
-}
-#endif
+BP_FUZZ_ENTRY(bp_fuzz_vary_one)

@@ -53,30 +53,32 @@ static int shim(openat_fn real, int dirfd, const char *path, int flags, mode_t m
     return fd;
 }
 
+/* The wrapper of the libc function called name (resolved once into *real): the mode of
+ * an O_CREAT call is read from ap (the wrapper's variadic arguments), then shim decides. */
+static int wrap(openat_fn *real, const char *name, int dirfd, const char *path, int flags,
+                va_list ap)
+{
+    if (!*real) *real = (openat_fn)dlsym(RTLD_NEXT, name);
+    mode_t mode = flags & O_CREAT ? (mode_t)va_arg(ap, int) : 0;
+    return shim(*real, dirfd, path, flags, mode);
+}
+
 int openat(int dirfd, const char *path, int flags, ...)
 {
     static openat_fn real;
-    if (!real) real = (openat_fn)dlsym(RTLD_NEXT, "openat");
-    mode_t mode = 0;
-    if (flags & O_CREAT) {
-        va_list ap;
-        va_start(ap, flags);
-        mode = (mode_t)va_arg(ap, int);
-        va_end(ap);
-    }
-    return shim(real, dirfd, path, flags, mode);
+    va_list ap;
+    va_start(ap, flags);
+    int fd = wrap(&real, "openat", dirfd, path, flags, ap);
+    va_end(ap);
+    return fd;
 }
 
 int openat64(int dirfd, const char *path, int flags, ...)
 {
     static openat_fn real;
-    if (!real) real = (openat_fn)dlsym(RTLD_NEXT, "openat64");
-    mode_t mode = 0;
-    if (flags & O_CREAT) {
-        va_list ap;
-        va_start(ap, flags);
-        mode = (mode_t)va_arg(ap, int);
-        va_end(ap);
-    }
-    return shim(real, dirfd, path, flags, mode);
+    va_list ap;
+    va_start(ap, flags);
+    int fd = wrap(&real, "openat64", dirfd, path, flags, ap);
+    va_end(ap);
+    return fd;
 }
