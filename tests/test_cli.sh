@@ -3,14 +3,8 @@
 # message (file:line, key, value, allowed range) and exit 2; a solver failure exits 3 with
 # the CVODE flag, the time reached and a hint, and leaves no output; an unwritable output
 # directory exits 4; the public CSV headers are exactly the documented ones.
-set -u
-BPSIM=${BPSIM:-build/bpsim}
-tmp=$(mktemp -d)
+. "$(dirname "$0")/lib.sh"
 trap 'chmod -R u+w "$tmp" 2>/dev/null; rm -rf "$tmp"' EXIT
-fail=0; n=0
-
-ok()   { n=$((n+1)); echo "  ok   $1"; }
-bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
 
 # expect CODE "PATTERN" DESCRIPTION -- command...
 expect() {
@@ -24,18 +18,8 @@ expect() {
 }
 
 good="$tmp/good.ini"
-cat > "$good" <<'EOF'
-[beam]
-EI_Nm2 = 57.4
-length_m = 5
-mass_per_length_kg_m = 0.7
-[pendulum]
-mass_kg = 0.07
-length_m = 5
-[base]
-amplitude_m = 0.01
-frequency_hz = 0.4
-decay_1_s = 0.3
+good_case "$good"
+cat >> "$good" <<'EOF'
 [solver]
 t_end_s = 1
 [output]

@@ -3,14 +3,7 @@
 # (docs/solvers.md): the stiffness warning (once, on stderr, with the estimate and the
 # advice), a refused order, what summary.json records, a sweep on erk with the worker's
 # solver recycling on and off.
-set -u
-BPSIM=${BPSIM:-build/bpsim}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0; n=0
-ok()  { n=$((n+1)); echo "  ok   $1"; }
-bad() { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
-check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
+. "$(dirname "$0")/lib.sh"
 case=cases/paper.ini
 
 echo "1. the stiffness warning: 40 flexural modes, damping ratio 0.05, on erk"

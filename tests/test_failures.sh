@@ -13,10 +13,8 @@
 #     exit 4, a clear message, nothing committed, no temporaries left;
 #   - SIGINT / SIGTERM during the integration and during the writing of the files.
 # Every check is a plain check: a failure found once and fixed stays here as a regression.
-set -u
-BPSIM=${BPSIM:-build/bpsim}
+. "$(dirname "$0")/lib.sh"
 case $BPSIM in /*) ;; *) BPSIM=$(pwd)/$BPSIM;; esac
-tmp=$(mktemp -d)
 mounted=""
 cleanup() {
   for m in $mounted; do umount "$m" 2>/dev/null; done
@@ -24,11 +22,6 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
-fail=0; n=0
-
-ok()   { n=$((n+1)); echo "  ok   $1"; }
-bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
-skip() { echo "  skip $1"; }
 
 # regression DESCRIPTION STATUS: a failure found and fixed once, kept as a plain check
 regression() { if [ "$2" -eq 0 ]; then ok "$1"; else bad "$1 (a fixed failure is back)"; fi; }
@@ -63,22 +56,12 @@ case ${BPSIM_XCFLAGS:-} in
 esac
 
 good="$tmp/good.ini"
-cat > "$good" <<'EOF'
-[beam]
-EI_Nm2 = 57.4
-length_m = 5
-mass_per_length_kg_m = 0.7
-[pendulum]
-mass_kg = 0.07
-length_m = 5
+good_case "$good"
+cat >> "$good" <<'EOF'
 [cable]
 EA_N = 44.5
 density_kg_m3 = 1100
 modes = 6
-[base]
-amplitude_m = 0.01
-frequency_hz = 0.4
-decay_1_s = 0.3
 [solver]
 t_end_s = 1
 [output]

@@ -6,16 +6,7 @@
 # not change the modes (base.amplitude_m) hits the mode cache, a kappa_o sweep (every
 # point its own modes) never does, and consecutive CVODE points recycle the solver.
 # (tests/test_modecache.c checks the same bitwise, in process.)
-set -u
-BPSIM=${BPSIM:-build/bpsim}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0; n=0
-ok()  { n=$((n+1)); echo "  ok   $1"; }
-bad() { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
-check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
-strip() { sed 's/,[^,]*$//' "$1"; }
-same() { [ -s "$1" ] && [ -s "$2" ] && strip "$1" > "$tmp/a.cmp" && strip "$2" > "$tmp/b.cmp" && cmp -s "$tmp/a.cmp" "$tmp/b.cmp"; }
+. "$(dirname "$0")/lib.sh"
 # sum of a counter ("hits", "reused", ...) over the workers' BPSIM_SWEEP_STATS lines
 count() { tr ',;' '  ' < "$1" | awk -v w="$2" '/modes cache/ { for (i = 2; i <= NF; ++i) if ($i == w) s += $(i - 1) } END { print s + 0 }'; }
 

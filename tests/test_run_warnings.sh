@@ -4,14 +4,8 @@
 # works and names them; a list with none inside the run stays an error, exit 2), for
 # every model; a coupled run with cable.model = rigid and a base-velocity jump says so
 # (the jump in m/s), the spring cable and a stop without a velocity jump do not.
-set -u
-BPSIM=${BPSIM:-build/bpsim}
-cases=$(cd "$(dirname "$0")/.." && pwd)/cases
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0; n=0
-ok()   { n=$((n+1)); echo "  ok   $1"; }
-bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
+. "$(dirname "$0")/lib.sh"
+cases=$root/cases
 
 # count LINES of stderr matching PATTERN
 count() { grep -c -- "$2" "$1" 2>/dev/null || true; }

@@ -17,32 +17,13 @@
 #      contradicts plan.csv, a status that contradicts the header) and says so;
 #  10. under a low `ulimit -v` the run exits (one BLAS thread).
 # Usage: BPSIM=build/bpsim sh tests/test_security.sh   (make check runs it)
-set -u
-BPSIM=${BPSIM:-build/bpsim}
+. "$(dirname "$0")/lib.sh"
 case $BPSIM in /*) ;; *) BPSIM="$(pwd)/$BPSIM" ;; esac
-root=$(pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0; n=0
-ok()   { n=$((n+1)); echo "  ok   $1"; }
-bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
-check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
-strip() { sed 's/,[^,]*$//' "$1"; }               # drop wall_time_s
 is_file() { [ -f "$1" ] && [ ! -L "$1" ]; }
 
 good="$tmp/good.ini"
-cat > "$good" <<'EOF'
-[beam]
-EI_Nm2 = 57.4
-length_m = 5
-mass_per_length_kg_m = 0.7
-[pendulum]
-mass_kg = 0.07
-length_m = 5
-[base]
-amplitude_m = 0.01
-frequency_hz = 0.4
-decay_1_s = 0.3
+good_case "$good"
+cat >> "$good" <<'EOF'
 [model]
 flex_modes = 6
 [solver]

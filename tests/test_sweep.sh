@@ -18,19 +18,8 @@
 #     pendulum's energy exchange (paper case) from none (lone beam).
 #  6. scripts/sweep-parallel.sh (GNU parallel), scripts/sweep-slurm.sh (job scripts run as
 #     Slurm would) and the MPI farm (make MPI=1, mpirun -np 2 / -np 3) = the serial sweep.
-set -u
-BPSIM=${BPSIM:-build/bpsim}
+. "$(dirname "$0")/lib.sh"
 case $BPSIM in /*) ;; *) BPSIM="$(pwd)/$BPSIM" ;; esac
-root=$(pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0; n=0; skipped=0
-ok()   { n=$((n+1)); echo "  ok   $1"; }
-bad()  { n=$((n+1)); fail=$((fail+1)); echo "  FAIL $1"; }
-skip() { skipped=$((skipped+1)); echo "  SKIP $1"; }
-check() { if [ "$1" = 0 ]; then ok "$2"; else bad "$2"; fi; }
-strip() { sed 's/,[^,]*$//' "$1"; }               # drop wall_time_s
-same() { strip "$1" > "$tmp/a.cmp"; strip "$2" > "$tmp/b.cmp"; cmp -s "$tmp/a.cmp" "$tmp/b.cmp"; }
 col() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } { print $c }' "$1"; }
 rows() { echo $(($(wc -l < "$1") - 1)); }
 
@@ -40,20 +29,9 @@ if ! "$BPSIM" sweep --help >/dev/null 2>&1; then
 fi
 
 case_ini="$tmp/case.ini"
-cat > "$case_ini" <<'EOF'
-[beam]
-; the paper's weightless beam (docs/gravity.md): section 5 checks the paper's energy exchange
-gravity = none
-EI_Nm2 = 57.4
-length_m = 5
-mass_per_length_kg_m = 0.7
-[pendulum]
-mass_kg = 0.07
-length_m = 5
-[base]
-amplitude_m = 0.01
-frequency_hz = 0.4
-decay_1_s = 0.3
+good_case "$case_ini" "; the paper's weightless beam (docs/gravity.md): section 5 checks the paper's energy exchange" \
+  "gravity = none"
+cat >> "$case_ini" <<'EOF'
 [model]
 flex_modes = 6
 [solver]
