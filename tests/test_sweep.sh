@@ -159,6 +159,20 @@ check $? "--shard 1/2 and 2/2 compute 6 disjoint points each (exit 0)"
 [ $rc = 3 ]; check $? "a shard with a failed point exits 3"
 "$BPSIM" merge "$tmp/sh1" "$tmp/fail" 2>"$tmp/err"; rc=$?
 [ $rc = 2 ] && grep -q "hold different sweeps" "$tmp/err"; check $? "merge refuses shards of different sweeps (exit $rc)"
+# merge writes OUT under the sweep lock shared (as a shard): refused while a whole sweep
+# runs there, even with --partial; shards running side by side do not stop it
+d="$tmp/busy"
+"$BPSIM" sweep "$slow_ini" $SV -j 1 -o "$d" 2>/dev/null & pid=$!
+wait_points "$d" 1
+"$BPSIM" merge --partial "$d" 2>"$tmp/err"; rc=$?
+[ -f "$d/sweep.csv" ]; had=$?
+wait $pid; swrc=$?
+[ $rc = 2 ] && grep -q "another bpsim sweep (pid $pid) is using $d" "$tmp/err" && [ $had = 1 ] && [ $swrc = 0 ]
+check $? "merge --partial into a DIR a whole sweep is running in: refused naming its pid (exit $rc), no sweep.csv written"
+"$BPSIM" sweep "$case_ini" $V --shard 1/2 -o "$tmp/shp" 2>/dev/null
+( flock -s 9; "$BPSIM" merge --partial "$tmp/shp" 2>"$tmp/err" ) 9<"$tmp/shp/.bpsim-sweep.lock"; rc=$?
+[ $rc = 0 ] && [ "$(rows "$tmp/shp/sweep.csv")" = 6 ]
+check $? "merge --partial beside a running shard (lock held shared): 6 of 12 rows (exit $rc)"
 "$BPSIM" sweep "$case_ini" --vary beam.mu_r=7 -o "$tmp/j1" 2>"$tmp/err"; rc=$?
 [ $rc = 2 ] && grep -q "holds another sweep" "$tmp/err"; check $? "a directory of another sweep is refused (exit $rc)"
 # the fingerprint covers the bytes of the records the points read (a --vary list of

@@ -65,12 +65,18 @@ bpsim_status bpsim_sweep(const char *case_path, int n_set, const char *const *se
     bp_sweep_opts o = {.dir = where, .jobs = so->jobs > 0 ? so->jobs : ncpu > 0 ? (int)ncpu : 1,
                        .resume = so->resume, .keep_histories = so->keep_histories,
                        .only_point = -1, .progress = so->progress};
-    int rc = sweep_points(&p, &o, msg, sizeof msg);
+    /* a whole sweep owns DIR, as on the command line; the lock ends with this call */
+    int lock_fd;
+    int rc = bp_sweep_store_lock_fd(where, 0, 1, &lock_fd, msg, sizeof msg);
+    if (!rc)
+        rc = sweep_points(&p, &o, msg, sizeof msg);
     long n_ok = 0, n_failed = 0, n_missing = 0;
     const char *dirs[1] = {where};
     if (!rc && bp_sweep_assemble(1, dirs, where, 0, &n_ok, &n_failed, &n_missing, msg,
                                  sizeof msg))
         rc = 4;
+    if (lock_fd >= 0)
+        close(lock_fd);
     bp_sweep_plan_free(&p);
     if (rc)
         return bp_api_fail(err, code_status(rc), "%s", msg);

@@ -167,6 +167,12 @@ void bp_sweep_store_clean(const char *dir);
  * which may run side by side.  Returns 0, 2 ("another bpsim sweep (pid N) is using DIR")
  * or 4 (I/O). */
 int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen);
+/* bp_sweep_store_lock with the lock's descriptor in *lock_fd: closing it releases the
+ * lock (for callers that outlive it: bpsim_sweep).  create = 0: a DIR that does not exist
+ * is neither created nor locked (returns 0 with *lock_fd = -1; `bpsim merge` into a new
+ * OUT). */
+int bp_sweep_store_lock_fd(const char *dir, int shared, int create, int *lock_fd, char *err,
+                           size_t errlen);
 
 /* Join the points of one sweep stored in n_dirs directories (same fingerprint) into
  * out_dir/sweep.csv in point order, atomically; out_dir also receives the plan and, when

@@ -68,9 +68,16 @@ static FILE *open_read(const char *dir, const char *name)
     return fp;
 }
 
-int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen)
+int bp_sweep_store_lock_fd(const char *dir, int shared, int create, int *lock_fd, char *err,
+                           size_t errlen)
 {
-    int dfd = bp_fs_open_dir(dir, NULL, 1, err, errlen);
+    *lock_fd = -1;
+    if (!create) {   /* nothing to lock where no sweep has been */
+        struct stat st;
+        if (stat(dir, &st) && errno == ENOENT)
+            return 0;
+    }
+    int dfd = bp_fs_open_dir(dir, NULL, create, err, errlen);
     if (dfd < 0)
         return BP_ERR_IO;
     int fd = openat(dfd, ".bpsim-sweep.lock", O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
@@ -102,7 +109,15 @@ int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen)
     int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
     if (!shared && ftruncate(fd, 0)) { /* the pid below still names the holder */ }
     if (pwrite(fd, pid, (size_t)n, 0) != n) { /* the lock holds without the pid */ }
-    return 0;   /* fd stays open: the lock lasts as long as the process (and its workers) */
+    *lock_fd = fd;
+    return 0;
+}
+
+int bp_sweep_store_lock(const char *dir, int shared, char *err, size_t errlen)
+{
+    int fd;
+    /* fd stays open: the lock lasts as long as the process (and its workers) */
+    return bp_sweep_store_lock_fd(dir, shared, 1, &fd, err, errlen);
 }
 
 int bp_sweep_plan_row(const bp_sweep_plan *p, long i, char *row, size_t len)

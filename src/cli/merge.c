@@ -1,6 +1,7 @@
 /* merge.c - `bpsim merge`: join the points stored by the shards of one sweep into
  * OUT/sweep.csv in point order (docs/batch.md, docs/cli.md). */
 #include <stdio.h>
+#include <unistd.h>
 
 #include "batch/sweep.h"
 #include "cli/cli.h"
@@ -26,8 +27,15 @@ static int merge_main(const cli_command *cmd, int n, char **pos, void *args)
     char err[2048] = "";
     long n_ok, n_failed, n_missing;
     double t0 = bp_sweep_now_s();
-    int rc = bp_sweep_assemble(n, (const char *const *)pos, out, a->partial, &n_ok, &n_failed,
+    /* OUT is written like a shard's DIR: share its lock (a whole sweep running there
+     * holds it exclusively and the merge is refused; shards may still run) */
+    int lock_fd;
+    int rc = bp_sweep_store_lock_fd(out, 1, 0, &lock_fd, err, sizeof err);
+    if (!rc)
+        rc = bp_sweep_assemble(n, (const char *const *)pos, out, a->partial, &n_ok, &n_failed,
                                &n_missing, err, sizeof err);
+    if (lock_fd >= 0)
+        close(lock_fd);
     if (rc) {
         fprintf(stderr, "bpsim merge: %s\n", err);
         return cli_exit(rc);
