@@ -39,6 +39,7 @@
 #include "modes/cablemodes.h"
 #include "modes/flexmodes.h"
 #include "ode/nvfast.h"
+#include "benchcsv.h"
 
 typedef struct {
     int nf, nc, n;
@@ -514,13 +515,14 @@ int main(int argc, char **argv)
             best = el;
     }
     if (csv) {
-        FILE *f = fopen(csv, "w");
+        bench_csv out;
+        FILE *f = bench_csv_open(&out);
         if (!f) { perror(csv); return 4; }
         fprintf(f, "t_s,wL_m,dQ_N,dTc_pivot_N\n");
         for (long i = 0; i < nout; ++i)
             fprintf(f, "%.10g,%.17g,%.17g,%.17g\n", i * dt, rows[3 * i], rows[3 * i + 1],
                     rows[3 * i + 2]);
-        fclose(f);
+        if (bench_csv_close(&out, csv)) return 4;
     }
     int erk = !strcmp(method, "erk");
     printf("{\"driver\": \"floor_delayed\", \"states\": %d, \"delay_s\": %g, \"method\": \"%s\", "

@@ -38,6 +38,7 @@
 #include "modes/cablemodes.h"
 #include "modes/flexmodes.h"
 #include "ode/nvfast.h"
+#include "benchcsv.h"
 
 typedef struct {
     int cable, n;
@@ -320,14 +321,15 @@ int main(int argc, char **argv)
             best = el;
     }
     if (csv) {
-        FILE *f = fopen(csv, "w");
+        bench_csv out;
+        FILE *f = bench_csv_open(&out);
         if (!f) { perror(csv); return 4; }
         fprintf(f, cable ? "t_s,uc_tip_m,dTc_pivot_N,uc_tip_acc_m_s2,Fc_N\n"
                          : "t_s,wL_m,yp_m,dwL_dt_m_s,Q_N\n");
         for (long i = 0; i < nout; ++i)
             fprintf(f, "%.10g,%.17g,%.17g,%.17g,%.17g\n", i * dt, rows[4 * i], rows[4 * i + 1],
                     rows[4 * i + 2], rows[4 * i + 3]);
-        fclose(f);
+        if (bench_csv_close(&out, csv)) return 4;
     }
     printf("{\"driver\": \"floor_modal\", \"model\": \"%s\", \"states\": %d, \"method\": \"%s\", "
            "\"linear_solver\": \"%s\", \"rtol\": %g, \"atol\": %g, \"t_end_s\": %g, "

@@ -26,6 +26,7 @@
 
 #include "ode/jacpattern.h"
 #include "ode/solver.h"
+#include "benchcsv.h"
 
 static double now_s(void)
 {
@@ -211,7 +212,8 @@ int main(int argc, char **argv)
     static const double dens_modal[] = {0.0, 0.25, 0.5, 0.75, 1.0};
     const int *sizes = n_user ? user_sizes : quick ? sizes_quick : sizes_full;
     int n_sizes = n_user ? n_user : quick ? 7 : 13;
-    FILE *out = csv ? fopen(csv, "w") : stdout;
+    bench_csv file;
+    FILE *out = csv ? bench_csv_open(&file) : stdout;
     if (!out) {
         perror(csv);
         return 4;
@@ -244,7 +246,5 @@ int main(int argc, char **argv)
                 lin_free(&L);
             }
     }
-    if (csv)
-        fclose(out);
-    return 0;
+    return csv ? bench_csv_close(&file, csv) : 0;
 }
