@@ -86,6 +86,14 @@ expect 0 "" "--set overrides" -- "$BPSIM" run "$good" --set solver.t_end_s=0.5 -
 rows=$(wc -l < "$tmp/set/history.csv")
 [ "$rows" -eq 7 ] && ok "--set solver.t_end_s=0.5 gives 6 rows + header" || bad "--set: $rows lines"
 
+# solver.error_norm: the value echoed in summary.json's solver object; a bad one refused
+expect 0 "" "solver.error_norm = response runs" -- "$BPSIM" run "$good" --set solver.t_end_s=0.5 \
+  --set solver.error_norm=response -o "$tmp/errnorm"
+grep -q '"error_norm":[[:space:]]*"response"' "$tmp/errnorm/summary.json" &&
+  ok "summary.json echoes solver.error_norm" || bad "summary.json lacks error_norm = response"
+expect 2 "solver.error_norm = relative: unknown value (allowed: component | response)" \
+  "bad solver.error_norm" -- "$BPSIM" run "$good" --set solver.error_norm=relative -o "$tmp/o"
+
 # solver failure: exit 3, flag, time and hint, nothing written
 expect 3 "CV_TOO_MUCH_WORK at t = " "solver failure (max_steps)" -- "$BPSIM" run "$good" --set solver.max_steps=5 -o "$tmp/fail"
 grep -q "hint: raise solver.max_steps" "$tmp/err" && ok "solver failure gives a hint" || bad "no hint"

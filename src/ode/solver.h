@@ -98,8 +98,8 @@ const char *bp_solver_type_name(const bp_solver *s);
  * keeps the solver of the last run.  bp_solver_acquire recycles it when the new problem
  * has the same size, method, resolved linear solver (dense / KLU) and Jacobian pattern
  * (n, colptr, rowind equal): CVodeReInit, then the tolerances, max_steps and max_step
- * set again (CVODE keeps options across a re-init), the statistics and the non-finite
- * breaker reset; the matrix, the linear and nonlinear solvers and the vectors are kept.
+ * set again (CVODE keeps options across a re-init; error_norm = response: new weights,
+ * maxima zero), the statistics and the non-finite breaker reset; the matrix, the linear and nonlinear solvers and the vectors are kept.
  * The result is identical to a new solver's: CVodeReInit resets exactly what CVodeInit
  * initialises, and the first CVode call re-initialises the linear solver interface
  * (counters) and the linear solver (KLU: a new symbolic analysis and full factorization,
