@@ -14,7 +14,11 @@
  *    frequencies; the stability limit on the imaginary axis of each pair.
  * 6. auto: the run equals the explicit run of the method the rule chose, and a damped
  *    many-mode case (the stiff case) goes to bdf.
- * 7. A recycled ERK solver (sweep workers) gives the same rows as a new one. */
+ * 7. A recycled ERK solver (sweep workers) gives the same rows as a new one.
+ * 8. The auto rule (bp_method_choose) on synthetic inputs whose answer follows from its
+ *    tables by hand: erk, bdf, stiff, auto's own pair 4 or 8, the step cap.
+ * 9. The excitation behind the rule's w_max factor: the free oscillation of the linear
+ *    40-mode case's top modes, a share of their velocity falling as 1 / w. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -293,6 +297,105 @@ static void test_reuse(void)
     bp_solver_slot_clear(&slot);
 }
 
+/* The rule on synthetic inputs whose answer follows from the tables by hand
+ * (methodpick.c): steps per radian at the reference frequency 258.3 rad/s, where the
+ * excitation factor is 1. */
+static void test_rule(void)
+{
+    printf("8. the auto rule on synthetic inputs\n");
+    bp_method_estimate e;
+    /* undamped, few outputs, rtol 1e-10: erk 2.39 steps/rad x 1.6 x R + 2 x 21 outputs
+     * = 3.82 R + 42 against bdf 7.57 R: erk */
+    bp_method_inputs und = {.omega_max_rad_s = 258.3, .active_rad = 258.3 * 20, .run_s = 20,
+                            .rtol = 1e-10, .outputs = 21, .hcap_s = INFINITY, .erk_order = 8};
+    CHECK("undamped, rtol 1e-10, 21 outputs: erk",
+          bp_method_choose(&und, &e) == 0 && e.choice == BP_METHOD_ERK);
+    CHECK_REL("its erk steps = 2.39 R + 42", e.erk_steps, 2.39 * 258.3 * 20 + 42, 1e-12);
+    CHECK_REL("its bdf steps = 7.57 R", e.bdf_steps, 7.57 * 258.3 * 20, 1e-12);
+    /* damped: 100 active radians of 5000 rad/s x 5 s; erk is held by its stability limit
+     * (w T / (0.9 x 2.365) = 11 700 steps), bdf needs ~ 6.9 x 100 x 0.3: bdf, stiff */
+    bp_method_inputs st = {.omega_max_rad_s = 5000, .active_rad = 100, .run_s = 5,
+                           .rtol = 1e-8, .outputs = 501, .hcap_s = INFINITY, .erk_order = 8};
+    CHECK("damped, 5000 rad/s: bdf and stiff",
+          bp_method_choose(&st, &e) == 0 && e.choice == BP_METHOD_BDF && e.stiff);
+    CHECK("its erk count is the stability bound",
+          e.erk_stab_steps > e.erk_acc_steps && e.erk_steps >= e.erk_stab_steps);
+    /* many outputs: 2000 output landings (4000 steps) against bdf's 6.9 x 160 rad: bdf */
+    bp_method_inputs out = {.omega_max_rad_s = 8.0, .active_rad = 160, .run_s = 20,
+                            .rtol = 1e-8, .outputs = 2001, .hcap_s = INFINITY, .erk_order = 8};
+    CHECK("3 slow modes, 2000 outputs: bdf",
+          bp_method_choose(&out, &e) == 0 && e.choice == BP_METHOD_BDF);
+    /* auto's own pair: at rtol 1e-4 order 4 costs 1.82 x 5 = 9.1 per radian, order 8
+     * 1.27 x 13 = 16.5: order 4; at 1e-8 15.2 x 5 = 76 against 2.04 x 13 = 26.5: order 8 */
+    bp_method_inputs au = und;
+    au.erk_order = 0;
+    au.outputs = 0;
+    au.rtol = 1e-4;
+    CHECK("auto's pair at rtol 1e-4: order 4", bp_method_choose(&au, &e) == 0 && e.erk_order == 4);
+    au.rtol = 1e-8;
+    CHECK("auto's pair at rtol 1e-8: order 8", bp_method_choose(&au, &e) == 0 && e.erk_order == 8);
+    /* a step cap below both methods' own step: both take T / h_cap steps */
+    bp_method_inputs cap = und;
+    cap.hcap_s = 1e-4;
+    cap.outputs = 0;
+    CHECK("capped at 0.1 ms: both 200 000 steps",
+          bp_method_choose(&cap, &e) == 0 && fabs(e.erk_steps - 2e5) < 1 &&
+              fabs(e.bdf_steps - 2e5) < 1);
+    CHECK("an unknown order is refused", (cap.erk_order = 5, bp_method_choose(&cap, &e) == -1));
+    /* the excitation factor: 1 at and below the reference, (w / 258.3)^(g - 1) above */
+    CHECK_REL("excitation factor at the reference", bp_method_excitation_scale(258.3, 0.61),
+              1.0, 1e-15);
+    CHECK_REL("excitation factor below it", bp_method_excitation_scale(10.0, 0.61), 1.0, 1e-15);
+    CHECK_REL("excitation factor at 20.5 x", bp_method_excitation_scale(20.5 * 258.3, 0.61),
+              pow(20.5, -0.39), 1e-12);
+    CHECK_REL("g = 1: no factor", bp_method_excitation_scale(5000.0, 1.0), 1.0, 1e-15);
+}
+
+/* The excitation the factor stands for: in the linear model's exact solution the free
+ * oscillation of mode j is a share of its velocity falling as 1 / w_j (methodpick.c).
+ * Measured as the largest second difference at the step h = 0.5 / w_j (the oscillation
+ * at w_j is amplified by 2 (1 - cos 0.5) / h^2 over the slow part's w_b^2 h^2 / h^2). */
+static double velocity_share(bp_model *m, int j, double T)
+{
+    int v = bp_v(&m->layout, BP_BLK_FLEX, j), n = m->layout.n;
+    double w = m->block_omega_rad_s[BP_BLK_FLEX][j], h = 0.5 / w;
+    double y0[128], y1[128], y2[128], osc = 0.0, vmax = 0.0;
+    if (n > 128)
+        return NAN;
+    for (int i = 1; i < 1000; ++i) {
+        double t = T * i / 1000.0;
+        if (m->exact_state(m, t - h, y0) || m->exact_state(m, t, y1) ||
+            m->exact_state(m, t + h, y2))
+            return NAN;
+        osc = fmax(osc, fabs(y2[v] - 2 * y1[v] + y0[v]) / (2 * (1 - cos(0.5))));
+        vmax = fmax(vmax, fabs(y1[v]));
+    }
+    return osc / vmax;
+}
+
+static void test_excitation(void)
+{
+    printf("9. the top modes' free oscillation falls as 1 / w (linear, 40 modes)\n");
+    char err[512];
+    bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
+    c.flex_modes = 40;
+    c.t_end_s = 2.0;
+    bp_test_validate(&c);
+    bp_model *m;
+    if (bp_model_create(&c, &m, err, sizeof err) || !m->exact_state) {
+        CHECK("model with a closed form", 0);
+        return;
+    }
+    const double *w = m->block_omega_rad_s[BP_BLK_FLEX];
+    double e10 = velocity_share(m, 9, 2.0), e20 = velocity_share(m, 19, 2.0),
+           e40 = velocity_share(m, 39, 2.0);
+    printf("     shares: mode 10 %.3g, 20 %.3g, 40 %.3g\n", e10, e20, e40);
+    CHECK_REL("share(10) / share(40) = w_40 / w_10", e10 / e40, w[39] / w[9], 0.25);
+    CHECK_REL("share(20) / share(40) = w_40 / w_20", e20 / e40, w[39] / w[19], 0.25);
+    CHECK("the top mode's share is small (< 1e-3)", e40 < 1e-3);
+    bp_model_free(m);
+}
+
 int main(void)
 {
     bp_check_begin("erk");
@@ -302,5 +405,7 @@ int main(void)
     test_frequency_and_stability();
     test_auto();
     test_reuse();
+    test_rule();
+    test_excitation();
     return bp_check_end();
 }

@@ -77,11 +77,12 @@ int bp_model_omega_max(bp_model *m, double t, const double *y, double *omega_rad
     return rc;
 }
 
-/* The measured constants of the rule (paper case, 10 flexural modes, w_max = 258.3 rad/s,
- * 20 s = 5166 rad; make bench, "erk vs bdf: the auto crossover", docs/solvers.md):
- * accepted steps per radian of the highest frequency at rtol = 1e-4 ... 1e-12, atol 1e-12,
- * one output per second.  BDF's count levels off from 1e-10 on: on undamped oscillators
- * its order is held down by stability, not by the tolerance. */
+/* The measured constants of the rule (paper case, 10 flexural modes, w_max = W_REF =
+ * 258.3 rad/s, 20 s = 5166 rad; make bench, "erk vs bdf: the auto crossover",
+ * docs/solvers.md): accepted steps per radian of the highest frequency at rtol = 1e-4 ...
+ * 1e-12, atol 1e-12, one output per second.  BDF's count levels off from 1e-10 on: on
+ * undamped oscillators its order is held down by stability, not by the tolerance. */
+#define W_REF_RAD_S 258.3
 static const double RTOL_LOG10[5] = {-4, -6, -8, -10, -12};
 static const double BDF_STEPS_PER_RAD[5] = {1.82, 3.61, 6.90, 7.57, 7.50};
 static const double ERK_STEPS_PER_RAD[3][5] = {
@@ -92,12 +93,15 @@ static const double ERK_STEPS_PER_RAD[3][5] = {
 /* ERK lands on every output time: about two more steps each (the cut step and its
  * successor; 10513 -> 14542 steps for 2000 outputs) */
 #define ERK_STEPS_PER_OUTPUT 2.0
-/* Wall time of an ERK step over a BDF step of the same model (13-stage order-8 pair:
- * 12.6 RHS evaluations and 13-vector combinations, against BDF's ~1.1 evaluations, Newton
- * iterations and its share of the KLU factorizations): 2.3-3.3 measured on the linear,
- * cable, delayed and coupled cases of 20-70 states; scaled by the stages for the other
- * orders. */
-#define ERK8_STEP_COST_OVER_BDF 2.8
+/* Wall time of an order-8 ERK step over a BDF step of the same model, with the compiled
+ * vector operations (nvfast.h): 1.29-2.04 measured on the linear (3-40 modes), delayed
+ * and coupled cases (median 1.6; 2.0-2.8 with Debian's unoptimised ones); scaled by the
+ * stages for the other orders. */
+#define ERK8_STEP_COST_OVER_BDF 1.6
+/* The exponent g of BDF's step count in w_max (steps ~ w_max^g): measured 0.61 from 10 to
+ * 40 flexural modes (35 529 steps in 20 s at w_max = 258 rad/s, 56 070 in 5 s at 5299
+ * rad/s, rtol 1e-8); g = q / (q + 1) with BDF's effective order q ~ 1.6 on oscillators. */
+#define BDF_WMAX_EXPONENT 0.61
 
 /* Linear interpolation in log10(rtol), clamped at the ends of the table. */
 static double per_rad(const double *tab, double rtol)
@@ -111,6 +115,23 @@ static double per_rad(const double *tab, double rtol)
             return tab[k - 1] + f * (tab[k] - tab[k - 1]);
         }
     return tab[4];
+}
+
+/* Contract: the factor by which a method whose step count grows as w_max^g takes fewer
+ * steps per radian of w_max than on the reference case (w_max = W_REF_RAD_S, where the
+ * tables above were measured): (w_max / W_REF)^(g - 1) above W_REF, 1 below.
+ * Why: the highest modes of a base-excited modal block carry little free oscillation.
+ * In the linear 40-mode case's exact solution the oscillation left in mode j is a share
+ * eps_j = 0.25 w_b / w_j of its velocity (w_b the base frequency; within 10 % over modes
+ * 5-40, tests/test_erk.c checks the 1 / w_j fall-off), so a method of order q, whose local
+ * error on mode j is C (h w_j)^(q+1) eps_j, meets the tolerance with h ~ w_j^(-q/(q+1)):
+ * g = q / (q + 1) (8/9 for the order-8 pair, 0.61 measured for BDF).  A mode the method
+ * must resolve to its own full amplitude (the tables' reference case) has g = 1. */
+double bp_method_excitation_scale(double omega_max_rad_s, double g)
+{
+    if (!(omega_max_rad_s > W_REF_RAD_S))
+        return 1.0;
+    return pow(omega_max_rad_s / W_REF_RAD_S, g - 1.0);
 }
 
 typedef struct {
@@ -161,39 +182,83 @@ static double active_radians(const bp_case *c, const bp_model *m, double omega_j
     return rad;
 }
 
+/* The ERK estimate of one pair (order 4, 6 or 8) into e; -1 for an unknown order. */
+static int erk_estimate(const bp_method_inputs *in, int order, bp_method_estimate *e)
+{
+    int stages = 0;
+    double beta = 0.0;
+    if (bp_solver_erk_stability(order, &beta, &stages))
+        return -1;
+    int row = order == 4 ? 0 : order == 6 ? 1 : 2;
+    double g = order / (order + 1.0);
+    double acc = per_rad(ERK_STEPS_PER_RAD[row], in->rtol) * in->active_rad *
+                 bp_method_excitation_scale(in->omega_max_rad_s, g);
+    /* every mode, damped or not, must stay inside the stability region all run */
+    double stab = in->omega_max_rad_s * in->run_s / (0.9 * beta);
+    double capped = isfinite(in->hcap_s) ? in->run_s / in->hcap_s : 0.0;
+    e->erk_order = order;
+    e->erk_beta = beta;
+    e->erk_stab_steps = stab;
+    e->erk_acc_steps = acc;
+    e->erk_steps = fmax(fmax(acc, stab), capped) + ERK_STEPS_PER_OUTPUT * in->outputs;
+    e->erk_cost = e->erk_steps * ERK8_STEP_COST_OVER_BDF * stages / 13.0;
+    return 0;
+}
+
+int bp_method_choose(const bp_method_inputs *in, bp_method_estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    e->choice = BP_METHOD_BDF;
+    e->run_s = in->run_s;
+    e->omega_max_rad_s = in->omega_max_rad_s;
+    e->active_rad = in->active_rad;
+    if (in->erk_order) {
+        if (erk_estimate(in, in->erk_order, e))
+            return -1;
+    } else {
+        /* auto's own pair: the cheaper of 8 and 4 (6, Verner 8-5-6, needs more steps
+         * than 8 at every tolerance of the table and was unstable on the delayed Fig. 8
+         * case at rtol 1e-4: docs/bench.md) */
+        bp_method_estimate e4;
+        if (erk_estimate(in, 8, e) || erk_estimate(in, 4, &e4))
+            return -1;
+        if (e4.erk_cost < e->erk_cost)
+            *e = e4;
+        e->run_s = in->run_s;
+        e->omega_max_rad_s = in->omega_max_rad_s;
+        e->active_rad = in->active_rad;
+    }
+    double capped = isfinite(in->hcap_s) ? in->run_s / in->hcap_s : 0.0;
+    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, in->rtol) * in->active_rad *
+                            bp_method_excitation_scale(in->omega_max_rad_s,
+                                                       BDF_WMAX_EXPONENT),
+                        capped);
+    e->bdf_cost = e->bdf_steps;   /* cost in BDF-step units */
+    e->choice = e->erk_cost < e->bdf_cost ? BP_METHOD_ERK : BP_METHOD_BDF;
+    /* stiff: the explicit method is held by its stability limit, not by the accuracy */
+    e->stiff = e->choice == BP_METHOD_BDF && e->erk_stab_steps > e->erk_acc_steps;
+    return 0;
+}
+
 int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e)
 {
     memset(e, 0, sizeof *e);
     e->choice = BP_METHOD_BDF;
-    e->run_s = c->t_end_s;
-    int stages = 0, ok = 0;
-    if (bp_solver_erk_stability(c->erk_order, &e->erk_beta, &stages) ||
-        bp_model_omega_max(m, 0.0, m->y0, &e->omega_max_rad_s))
+    bp_method_inputs in = {.run_s = c->t_end_s, .rtol = c->rtol,
+                           .outputs = c->t_end_s / c->dt_s + c->n_snapshots,
+                           .hcap_s = c->max_step_s > 0 ? c->max_step_s : INFINITY,
+                           .erk_order = c->method == BP_METHOD_AUTO ? 0 : c->erk_order};
+    if (bp_model_omega_max(m, 0.0, m->y0, &in.omega_max_rad_s))
         return -1;
-    double rad = active_radians(c, m, e->omega_max_rad_s, &ok);
+    int ok = 0;
+    in.active_rad = active_radians(c, m, in.omega_max_rad_s, &ok);
     if (!ok)
         return -1;
-    e->active_rad = rad;
-    int row = c->erk_order == 4 ? 0 : c->erk_order == 6 ? 1 : 2;
-    double outputs = c->t_end_s / c->dt_s + c->n_snapshots;
-    double erk_acc = per_rad(ERK_STEPS_PER_RAD[row], c->rtol) * rad;
-    /* every mode, damped or not, must stay inside the stability region all run */
-    double erk_stab = e->omega_max_rad_s * e->run_s / (0.9 * e->erk_beta);
-    /* both are capped at solver.max_step_s and at the smallest delay (dde.c) */
-    double hcap = c->max_step_s > 0 ? c->max_step_s : INFINITY;
+    /* both methods are capped at solver.max_step_s and at the smallest delay (dde.c) */
     for (int i = 0; m->delay && i < m->delay->n_delays; ++i)
         if (m->delay->delays_s[i] > 0)
-            hcap = fmin(hcap, m->delay->delays_s[i]);
-    double capped = isfinite(hcap) ? e->run_s / hcap : 0.0;
-    e->erk_steps = fmax(fmax(erk_acc, erk_stab), capped) + ERK_STEPS_PER_OUTPUT * outputs;
-    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, c->rtol) * rad, capped);
-    /* cost in BDF-step units */
-    e->erk_cost = e->erk_steps * ERK8_STEP_COST_OVER_BDF * stages / 13.0;
-    e->bdf_cost = e->bdf_steps;
-    e->choice = e->erk_cost < e->bdf_cost ? BP_METHOD_ERK : BP_METHOD_BDF;
-    /* stiff: the explicit method is held by its stability limit, not by the accuracy */
-    e->stiff = e->choice == BP_METHOD_BDF && erk_stab > erk_acc;
-    return 0;
+            in.hcap_s = fmin(in.hcap_s, m->delay->delays_s[i]);
+    return bp_method_choose(&in, e);
 }
 
 void bp_method_warn_stiff(const bp_method_estimate *e)

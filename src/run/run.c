@@ -321,8 +321,10 @@ static bp_solver_opts run_solver_opts(const bp_case *c, bp_model *m)
         bp_method_estimate me;
         if (bp_method_estimate_run(c, m, &me) == 0) {
             opts.omega_max_rad_s = me.omega_max_rad_s;
-            if (c->method == BP_METHOD_AUTO)
+            if (c->method == BP_METHOD_AUTO) {
                 opts.method = me.choice;
+                opts.erk_order = me.erk_order;      /* auto's pair: 8 or 4 */
+            }
             else if (me.stiff)
                 bp_method_warn_stiff(&me);
         } else if (c->method == BP_METHOD_AUTO) {
@@ -407,6 +409,7 @@ int bp_run_reuse(const bp_case *c, bp_model *m, bp_solver_slot *slot, bp_run_res
         } else {
             bp_solver_opts opts = run_solver_opts(c, m);
             r->method = opts.method;
+            r->erk_order = opts.method == BP_METHOD_ERK ? opts.erk_order : 0;
             rc = m->delay ? run_dde(&x, &opts) : run_ode(&x, &opts, slot);
         }
     }
@@ -612,8 +615,11 @@ static cJSON *summary_json(const bp_case *c, const bp_model *m, const bp_run_res
     }
     cJSON *s = cJSON_AddObjectToObject(root, "solver");
     cJSON_AddStringToObject(s, "method", r->exact ? "exact" : bp_method_name(c->method));
-    if (!r->exact && c->method == BP_METHOD_AUTO)
+    if (!r->exact && c->method == BP_METHOD_AUTO) {
         cJSON_AddStringToObject(s, "method_used", bp_method_name(r->method));
+        if (r->erk_order)
+            cJSON_AddNumberToObject(s, "erk_order_used", r->erk_order);
+    }
     cJSON_AddStringToObject(s, "linear_solver",
                             r->stats.linear_solver ? r->stats.linear_solver : "none");
     cJSON_AddNumberToObject(s, "rtol", c->rtol);

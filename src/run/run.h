@@ -20,6 +20,7 @@ typedef struct {
     double wall_s;
     int exact;             /* 1: evaluated by the closed form, no CVODE             */
     bp_method method;      /* the method that ran (auto resolved to erk or bdf)     */
+    int erk_order;         /* the ERK pair that ran (4, 6, 8; 0: not erk)           */
     int n_warnings;        /* caveats about this run (dropped snapshots, the model's) */
     char warnings[BP_RUN_MAX_WARNINGS][512];
 } bp_run_result;
