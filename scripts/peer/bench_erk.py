@@ -14,9 +14,11 @@ import math
 import common
 
 
-def _erk_solve(R, c, rtol, atol):
+def _erk_solve(R, c, rtol, atol, order=8):
     s = R.bpsim_run(c["case"], c["sets"] + ["solver.method=erk", f"solver.rtol={rtol:.6g}",
-                                             f"solver.atol={atol:.6g}"], "peer-" + c["tag"] + "-erk")
+                                             f"solver.atol={atol:.6g}",
+                                             f"solver.erk_order={order}"],
+                    "peer-" + c["tag"] + f"-erk{order}")
     h = common.load_history(s["_dir"] + "/history.csv")
     return {"wall_s": s["wall_time_s"], "nfev": s["solver"]["rhs_evals"], "wL": h["wL_m"],
             "steps": s["solver"]["steps"], "hist": h}
@@ -25,16 +27,19 @@ def _erk_solve(R, c, rtol, atol):
 def matched(R, c, ref, target, atol_ratio, reps, run_max_s, match_tolerance, best, hist,
             interleaved):
     """ERK matched to the target wL error; ERK at the case's rtol; the auto run."""
-    m, _ = match_tolerance(lambda rt, at: _erk_solve(R, c, rt, at),
-                           lambda r: common.rel_err(r["wL"], ref["wL_m"]), target, atol_ratio,
-                           reps, run_max_s)
     out = {}
-    if m is not None:
-        r = m.pop("res")
-        out["matched"] = {"rtol": m["rtol"], "wall_s": m["wall_s"], "err": m["err"],
-                          "nfev": m["nfev"], "steps": r["steps"],
-                          "errs": {lab: common.rel_err(r["hist"][col], ref[col])
-                                   for col, lab in c["cols"]}}
+    # the order-8 pair, and the order-4 one (cheaper where order 8 is held by something
+    # other than the tolerance: docs/bench.md, the delayed case)
+    for order, key in ((8, "matched"), (4, "matched4")):
+        m, _ = match_tolerance(lambda rt, at, q=order: _erk_solve(R, c, rt, at, q),
+                               lambda r: common.rel_err(r["wL"], ref["wL_m"]), target,
+                               atol_ratio, reps, run_max_s)
+        if m is not None:
+            r = m.pop("res")
+            out[key] = {"rtol": m["rtol"], "wall_s": m["wall_s"], "err": m["err"],
+                        "nfev": m["nfev"], "steps": r["steps"], "order": order,
+                        "errs": {lab: common.rel_err(r["hist"][col], ref[col])
+                                 for col, lab in c["cols"]}}
     same = best(interleaved([lambda: R.bpsim_run(c["case"], c["sets"] + ["solver.method=erk"],
                                                  "peer-" + c["tag"] + "-erk-same")], reps)[0])
     hs = hist(same)
@@ -59,12 +64,13 @@ def scipy_rows(c, labs, fmt_t, fmt_e):
                 f"{s['nfev']} ({s['steps']} steps) | "
                 + " | ".join(fmt_e(s["errs"][l]) for l in labs)
                 + f" | {s['wall_s'] / b['wall_time_s']:.2f} |")
-    m = e.get("matched")
-    if m:
-        rows.append(f"| **bpsim ERK order 8, matched** | {m['rtol']:.2e} | {fmt_t(m['wall_s'])} | "
-                    f"{m['nfev']} ({m['steps']} steps) | "
-                    + " | ".join(fmt_e(m["errs"][l]) for l in labs)
-                    + f" | {m['wall_s'] / b['wall_time_s']:.2f} |")
+    for key in ("matched", "matched4"):
+        m = e.get(key)
+        if m:
+            rows.append(f"| **bpsim ERK order {m['order']}, matched** | {m['rtol']:.2e} | "
+                        f"{fmt_t(m['wall_s'])} | {m['nfev']} ({m['steps']} steps) | "
+                        + " | ".join(fmt_e(m["errs"][l]) for l in labs)
+                        + f" | {m['wall_s'] / b['wall_time_s']:.2f} |")
     rows.append(f"| bpsim `auto` (ran {e['auto_method']}) | {b['solver']['rtol']:g} | "
                 f"{fmt_t(e['auto_wall_s'])} | - | " + " | ".join("-" for _ in labs)
                 + f" | {e['auto_wall_s'] / b['wall_time_s']:.2f} |")
@@ -103,7 +109,8 @@ def sec_auto(R, reps, best, interleaved, log, fmt_t):
         row = {"label": label, "omega_max": om, "t_end": bd["case"]["solver"]["t_end_s"],
                "bdf_s": bd["wall_time_s"], "bdf_steps": bd["solver"]["steps"],
                "erk_s": er["wall_time_s"], "erk_steps": er["solver"]["steps"],
-               "auto": au["solver"].get("method_used", "?")}
+               "auto": au["solver"].get("method_used", "?")
+                       + str(au["solver"].get("erk_order_used", ""))}
         row["faster"] = "erk" if row["erk_s"] < row["bdf_s"] else "bdf"
         row["close"] = abs(row["erk_s"] / row["bdf_s"] - 1.0) < 0.15
         out.append(row)
@@ -123,6 +130,9 @@ def report(s3, s2, s7, fmt_t, fmt_e, fmt_x):
     w("|---|---|---|")
     for c in s3:
         e, f = c.get("erk"), c["fastest"]
+        if e:    # the verdict on the faster matched pair (8 or 4)
+            ms = [e[k] for k in ("matched", "matched4") if e.get(k)]
+            e = dict(e, matched=min(ms, key=lambda x: x["wall_s"])) if ms else e
         if not e or not e.get("matched"):
             w(f"| {c['name']}: erk >= 20x faster than the fastest SciPy method at the matched error | "
               f"erk did not reach the error | MISS |")
@@ -133,7 +143,7 @@ def report(s3, s2, s7, fmt_t, fmt_e, fmt_x):
             continue
         r = f["wall_s"] / m["wall_s"]
         w(f"| {c['name']}: erk >= 20x faster than the fastest SciPy method at the matched error | "
-          f"{fmt_x(r)} (SciPy {f['method']} {fmt_t(f['wall_s'])} vs erk {fmt_t(m['wall_s'])} at rtol "
+          f"{fmt_x(r)} (SciPy {f['method']} {fmt_t(f['wall_s'])} vs erk order {m['order']} {fmt_t(m['wall_s'])} at rtol "
           f"{m['rtol']:.1e}, wL error {fmt_e(m['err'])}) | {'PASS' if r >= 20 else 'MISS'} |")
     for r in s2:
         if "ERK" not in r["name"]:
@@ -157,7 +167,7 @@ def report(s3, s2, s7, fmt_t, fmt_e, fmt_x):
         w("|---|---|---|---|---|---|---|---|---|---|")
         n_ok = 0
         for r in s7:
-            ok = r["auto"] == r["faster"] or r["close"]
+            ok = r["auto"].rstrip("48") == r["faster"] or r["close"]
             n_ok += ok
             w(f"| {r['label']} | {r['omega_max']:.0f} | {r['omega_max'] * r['t_end']:.3g} | "
               f"{fmt_t(r['bdf_s'])} | {r['bdf_steps']} | {fmt_t(r['erk_s'])} | {r['erk_steps']} | "
