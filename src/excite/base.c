@@ -36,13 +36,25 @@ static const char *const baseline_name[] = {"none", "linear", "quadratic"};
 
 /* The record of the case, scaled to SI, as a motion (the case was validated: the reader's
  * refusals were reported then, with their file and line). */
+int bp_base_read_record(const bp_case *c, char *path, size_t len, bp_record *r,
+                        bp_record_error *e)
+{
+    bp_case_record_path(c, path, len);
+    int rc = bp_record_read(path, (bp_record_format)c->record_format, r, e);
+    if (rc)
+        return rc;
+    double scale = bp_case_record_scale(c, r->format);
+    for (long i = 0; i < r->n; ++i)
+        r->value[i] *= scale;
+    return 0;
+}
+
 static int record_motion(const bp_case *c, bp_motion **out, char *err, size_t errlen)
 {
     char path[BP_MAX_PATH + 1100];
-    bp_case_record_path(c, path, sizeof path);
     bp_record r;
     bp_record_error e;
-    int rc = bp_record_read(path, (bp_record_format)c->record_format, &r, &e);
+    int rc = bp_base_read_record(c, path, sizeof path, &r, &e);
     if (rc) {
         if (rc > 0)
             snprintf(err, errlen, "%s:%d: base.record_file = %s: %s", path, e.line,
@@ -50,8 +62,6 @@ static int record_motion(const bp_case *c, bp_motion **out, char *err, size_t er
         return rc;
     }
     double scale = bp_case_record_scale(c, r.format);
-    for (long i = 0; i < r.n; ++i)
-        r.value[i] *= scale;
     rc = bp_motion_from_samples(r.n, r.t_s, r.value, (bp_record_quantity)c->record_quantity,
                                 (bp_baseline)c->baseline, out);
     if (!rc) {

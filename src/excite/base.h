@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "excite/motion.h"
+#include "excite/record.h"
 
 typedef struct {
     double amplitude_m, omega_b_rad_s, decay_1_s, duration_s;
@@ -26,6 +27,13 @@ struct bp_case_s;
  * bp_motion_free).  Returns 0, 2 (message in err) or -1 (no memory). */
 int bp_base_from_case(const struct bp_case_s *c, bp_base *b, bp_motion **motion, char *err,
                       size_t errlen);
+
+/* The record of a case (base.motion = record): base.record_file resolved beside the case
+ * file (bp_case_record_path, into path: len bytes) and read into *r with its values
+ * scaled to SI (bp_case_record_scale).  Returns as bp_record_read: 0, 2 (e: the line and
+ * the reason), -1 (no memory); the caller frees *r with bp_record_free. */
+int bp_base_read_record(const struct bp_case_s *c, char *path, size_t len, bp_record *r,
+                        bp_record_error *e);
 
 /* Where the integrator must stop for this base in (0, t_end): t_s for the sine, the kinks
  * of f' for a motion (motion.h).  *times malloc'ed.  Returns 0 or -1. */

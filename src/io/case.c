@@ -17,6 +17,7 @@
 #include "io/status.h"
 #include "modes/gravmodes.h"
 
+#include "excite/base.h"
 #include "excite/motion.h"
 #include "excite/record.h"
 
@@ -847,18 +848,14 @@ static int validate_record(parse_ctx *p)
         return BP_ERR_INPUT;
     }
     char path[BP_MAX_PATH + 1100];
-    bp_case_record_path(c, path, sizeof path);
     bp_record r;
     bp_record_error e;
-    int rc = bp_record_read(path, (bp_record_format)c->record_format, &r, &e);
+    int rc = bp_base_read_record(c, path, sizeof path, &r, &e);
     if (rc) {
         set_err(p->err, path, e.line, "base.record_file", c->record_file, "%s",
                 rc < 0 ? "no memory for the record" : e.message);
         return BP_ERR_INPUT;
     }
-    double scale = bp_case_record_scale(c, r.format);
-    for (long i = 0; i < r.n; ++i)
-        r.value[i] *= scale;
     bp_motion *m = NULL;
     rc = bp_motion_from_samples(r.n, r.t_s, r.value, (bp_record_quantity)c->record_quantity,
                                 (bp_baseline)c->baseline, &m);
