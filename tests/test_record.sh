@@ -93,6 +93,50 @@ mkdir -p "$tmp/dir.csv"
 [ $? -eq 2 ] && grep -q "base.motion = move: model.type = cable has no base" "$tmp/err" &&
   ok "base.motion on the cable model refused (exit 2)" || bad "cable + move: $(cat "$tmp/err")"
 
+# absurd values: a finite record beyond the move keys' ranges (|f''| <= 1e6 m/s^2,
+# |f'| <= 1e4 m/s, |f| <= 1e4 m) is refused, not integrated into numbers or a solver failure
+bad_record big.csv '0,0\n0.1,1e50\n0.2,0\n' \
+  "big.csv: .*acceleration f'' = 1e+50 m/s^2 at t = 0.1 s is out of range (allowed: |f''| <= 1e+06 m/s^2.*base.record_scale = 1" \
+  "an acceleration of 1e50 m/s^2"
+bad_record drift.csv '0,1\n2000,1\n' \
+  "drift.csv: .*displacement f = 2e+06 m at t = 2000 s is out of range.*the drift (base.baseline)" \
+  "a displacement drifting to 2e6 m"
+# --set VALUE KEY PATTERN DESCRIPTION: a run refused (exit 2, nothing written) whose
+# stderr matches PATTERN
+refused() {
+  rm -rf "$tmp/out"
+  "$BPSIM" run "$tmp/case.ini" $1 -o "$tmp/out" >/dev/null 2>"$tmp/err"; rc=$?
+  [ "$rc" -eq 2 ] && grep -q -- "$2" "$tmp/err" && [ ! -e "$tmp/out" ] &&
+    ok "$3 (exit 2): $(sed "s|$tmp/||g" "$tmp/err" | cut -c1-110)" ||
+    bad "$3: exit $rc: $(cat "$tmp/err")"
+}
+printf '0,0\n0.5,1\n1,0\n' > "$tmp/rec.csv"
+refused "--set base.record_scale=0" \
+  "^bpsim run: --set: base.record_scale = 0: a zero scale is no motion (allowed: nonzero" \
+  "base.record_scale = 0 refused, naming --set"
+mv="--set base.motion=move --set base.move_distance_m=1 --set base.move_max_speed_m_s=1 --set base.move_max_accel_m_s2=1"
+refused "$mv --set base.move_start_s=6 --set solver.t_end_s=5" \
+  "^bpsim run: --set: base.move_start_s = 6: the move starts after the run ends at solver.t_end_s = 5 s (allowed: \[0, 5) s)" \
+  "a move starting after the run ends refused"
+refused "$mv --set base.move_distance_m=0" "^bpsim run: --set: base.move_distance_m = 0: a move needs a distance" \
+  "a zero move distance given by --set names --set"
+# a record or a move outlasting the run: one warning on stderr and in summary.json
+warned() {
+  rm -rf "$tmp/out"
+  "$BPSIM" run "$tmp/case.ini" $1 -o "$tmp/out" >/dev/null 2>"$tmp/err"; rc=$?
+  [ "$rc" -eq 0 ] && [ "$(grep -c -- "warning: $2" "$tmp/err")" -eq 1 ] &&
+    grep -q -- "\"warnings\":.*$2" "$tmp/out/summary.json" &&
+    ok "$3: $(sed "s|$tmp/||g" "$tmp/err" | cut -c1-110)" || bad "$3: exit $rc: $(cat "$tmp/err")"
+}
+warned "--set solver.t_end_s=0.6" "base.record_file = rec.csv: the run ends at solver.t_end_s = 0.6 s, before the record's last sample (at 1 s)" \
+  "a run shorter than its record warns"
+warned "$mv --set solver.t_end_s=1.5" "base.motion = move: the run ends at solver.t_end_s = 1.5 s, before the move does (at 2 s)" \
+  "a run shorter than its move warns"
+rm -rf "$tmp/out"
+"$BPSIM" run "$tmp/case.ini" --set solver.t_end_s=1 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
+  [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&
+  ok "a run to the record's end does not warn" || bad "run to the record's end: $(cat "$tmp/err")"
+
 # a good CSV: header, comments, CRLF, non-uniform times; t_end = record end + pad
 printf 'time_s,acc_m_s2\r\n# a comment\r\n0,0\r\n0.5,1\r\n0.7,-1\r\n1.5,0\r\n' > "$tmp/rec.csv"
 "$BPSIM" run "$tmp/case.ini" --set base.record_pad_s=2 -o "$tmp/good" >/dev/null 2>"$tmp/err" &&

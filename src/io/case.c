@@ -139,8 +139,9 @@ static const key_def keys[] = {
      "record: what the values are; acceleration linear between samples, velocity linear "
      "between samples, displacement the not-a-knot cubic spline"},
     {"base", "record_scale", K_DOUBLE, F(record_scale), 0, RANGE(-1e6, 1e6), NULL, "SI/unit",
-     "record: factor from the record's units to SI (auto: 9.80665 for an AT2 acceleration "
-     "record, in g; 1 otherwise)"},
+     "record: factor from the record's units to SI, not 0 (auto: 9.80665 for an AT2 "
+     "acceleration record, in g; 1 otherwise); the scaled record must stay within |f''| <= "
+     "1e6 m/s^2, |f'| <= 1e4 m/s, |f| <= 1e4 m"},
     {"base", "baseline", K_ENUM, F(baseline), 0, RANGE(0, 2), baseline_names, "-",
      "record: drift correction, the least-squares displacement trend whose f'' is linear "
      "(linear) or quadratic (quadratic) in t, removed from the acceleration"},
@@ -156,7 +157,7 @@ static const key_def keys[] = {
     {"base", "move_max_jerk_m_s3", K_DOUBLE, F(move_max_jerk_m_s3), 0, RANGE(0, 1e9), NULL,
      "m/s^3", "move: jerk limit (S-curve); 0 = none (trapezoidal velocity profile)"},
     {"base", "move_start_s", K_DOUBLE, F(move_start_s), 0, RANGE(0, 1e6), NULL, "s",
-     "move: when the move starts"},
+     "move: when the move starts (before solver.t_end_s)"},
     {"model", "type", K_ENUM, F(type), 0, RANGE(0, 4), model_names, "-",
      "linear | cable | axial | delayed | coupled"},
     {"model", "flex_modes", K_INT, F(flex_modes), 0, RANGE(1, 200), NULL, "-",
@@ -835,9 +836,69 @@ static int motion_finite(const bp_motion *m)
     return isfinite(m->peak_v_m_s) && isfinite(m->peak_a_m_s2);
 }
 
+/* The bounds of a scaled record's motion at its samples: the ranges of the move keys
+ * (base.move_max_accel_m_s2, move_max_speed_m_s, move_distance_m), docs/base-motion.md
+ * §1.  A record beyond them is a wrong scale or quantity, not a motion to integrate (the
+ * error weights overflow long before the motion does). */
+#define REC_MAX_ACC_M_S2 1e6
+#define REC_MAX_VEL_M_S 1e4
+#define REC_MAX_DISP_M 1e4
+
+/* The first knot of a finite motion beyond a bound: the quantity, its unit, value and
+ * time in *what, *unit, *v, *t; returns 1 (acceleration), 2 (velocity), 3
+ * (displacement), or 0 when every knot is within the bounds. */
+static int motion_beyond(const bp_motion *m, const char **what, const char **unit,
+                         double *v, double *t)
+{
+    for (long k = 0; k < m->n; ++k) {
+        double q[3] = {m->a_m_s2[k], m->v_m_s[k], m->f_m[k]};
+        static const double lim[3] = {REC_MAX_ACC_M_S2, REC_MAX_VEL_M_S, REC_MAX_DISP_M};
+        static const char *const name[3] = {"acceleration f''", "velocity f'",
+                                            "displacement f"};
+        static const char *const units[3] = {"m/s^2", "m/s", "m"};
+        for (int i = 0; i < 3; ++i)
+            if (fabs(q[i]) > lim[i]) {
+                *what = name[i];
+                *unit = units[i];
+                *v = q[i];
+                *t = m->t_s[k];
+                return i + 1;
+            }
+    }
+    return 0;
+}
+
+/* The record's scaled motion: finite and within the bounds above (errors name the record
+ * file, the scale and the quantity); returns 0 or BP_ERR_INPUT. */
+static int check_record_motion(parse_ctx *p, const char *path, const bp_motion *m,
+                               double scale)
+{
+    bp_case *c = p->c;
+    if (!motion_finite(m)) {
+        set_err(p->err, path, 0, "base.record_file", c->record_file, "%s", "the scaled "
+                "record's motion is not finite (values too large for base.record_scale, or "
+                "samples too close in time)");
+        return BP_ERR_INPUT;
+    }
+    const char *what, *unit;
+    double v, t;
+    int beyond = motion_beyond(m, &what, &unit, &v, &t);
+    if (!beyond)
+        return 0;
+    set_err(p->err, path, 0, "base.record_file", c->record_file, "the scaled record's %s = "
+            "%g %s at t = %g s is out of range (allowed: |f''| <= %g m/s^2, |f'| <= %g m/s, "
+            "|f| <= %g m at the samples, the ranges of the move keys): check "
+            "base.record_scale = %g, base.record_quantity = %s%s", what, v, unit, t,
+            REC_MAX_ACC_M_S2, REC_MAX_VEL_M_S, REC_MAX_DISP_M, scale,
+            quantity_names[c->record_quantity], beyond == 3 && c->baseline ==
+            BP_BASELINE_NONE && c->record_quantity != BP_QTY_DISPLACEMENT ?
+            " and the drift (base.baseline)" : "");
+    return BP_ERR_INPUT;
+}
+
 /* base.motion = record: read the record (errors name its file and line), check that its
- * scaled, integrated motion is finite, and end the run at its end + record_pad_s unless
- * solver.t_end_s was given. */
+ * scaled, integrated motion is finite and in range, and end the run at its end +
+ * record_pad_s unless solver.t_end_s was given. */
 static int validate_record(parse_ctx *p)
 {
     bp_case *c = p->c;
@@ -856,19 +917,27 @@ static int validate_record(parse_ctx *p)
                 rc < 0 ? "no memory for the record" : e.message);
         return BP_ERR_INPUT;
     }
+    double scale = bp_case_record_scale(c, r.format);   /* already applied by the read */
+    if (scale == 0.0) {
+        bp_record_free(&r);
+        set_err(p->err, p->file, line_of(p, "base", "record_scale"), "base.record_scale", "0",
+                "a zero scale is no motion (allowed: nonzero in [-1e6, 1e6] SI/unit)%s", "");
+        return BP_ERR_INPUT;
+    }
     bp_motion *m = NULL;
     rc = bp_motion_from_samples(r.n, r.t_s, r.value, (bp_record_quantity)c->record_quantity,
                                 (bp_baseline)c->baseline, &m);
     double end = r.t_s[r.n - 1];
     bp_record_free(&r);
-    int finite = !rc && motion_finite(m);
-    bp_motion_free(m);
-    if (!finite) {
-        set_err(p->err, path, 0, "base.record_file", c->record_file, "%s", rc ?
-                "no memory for the record" : "the scaled record's motion is not finite "
-                "(values too large for base.record_scale, or samples too close in time)");
+    if (rc) {
+        set_err(p->err, path, 0, "base.record_file", c->record_file, "%s",
+                "no memory for the record");
         return BP_ERR_INPUT;
     }
+    rc = check_record_motion(p, path, m, scale);
+    bp_motion_free(m);
+    if (rc)
+        return rc;
     if (!c->t_end_given) {
         c->t_end_s = end + c->record_pad_s;
         if (!(c->t_end_s > 0.0 && c->t_end_s <= 1e6)) {
@@ -912,6 +981,14 @@ static int validate_move(parse_ctx *p)
                 "the move's profile is not finite for these limits (distance %g m, speed "
                 "%g m/s, acceleration %g m/s^2, jerk %g m/s^3)", c->move_distance_m,
                 c->move_max_speed_m_s, c->move_max_accel_m_s2, c->move_max_jerk_m_s3);
+        return BP_ERR_INPUT;
+    }
+    if (c->move_start_s >= c->t_end_s) {   /* a run of the support at rest */
+        char v[64];
+        snprintf(v, sizeof v, "%g", c->move_start_s);
+        set_err(p->err, p->file, line_of(p, "base", "move_start_s"), "base.move_start_s", v,
+                "the move starts after the run ends at solver.t_end_s = %g s (allowed: [0, "
+                "%g) s)", c->t_end_s, c->t_end_s);
         return BP_ERR_INPUT;
     }
     return 0;
@@ -1225,6 +1302,33 @@ static int validate_ctx(parse_ctx *p, int modes_only)
     return rc;
 }
 
+/* A validation error about a key given by --set names --set, not the case file (the
+ * checks above name p->file and the key's line, 0 for a key of the command line). */
+static void blame_set(const parse_ctx *p)
+{
+    char section[64], key[64];
+    const char *dot = strchr(p->err->key, '.');
+    int idx;
+    if (!dot || dot - p->err->key >= (long)sizeof section || strlen(dot + 1) >= sizeof key ||
+        !p->file || strcmp(p->err->file, p->file))
+        return;
+    memcpy(section, p->err->key, (size_t)(dot - p->err->key));
+    section[dot - p->err->key] = 0;
+    snprintf(key, sizeof key, "%s", dot + 1);
+    if (find_key(section, key, &idx) && p->given_line[idx] == -1) {
+        snprintf(p->err->file, sizeof p->err->file, "--set");
+        p->err->line = 0;
+    }
+}
+
+static int validate_and_blame(parse_ctx *p, int modes_only)
+{
+    int rc = validate_ctx(p, modes_only);
+    if (rc)
+        blame_set(p);
+    return rc;
+}
+
 int bp_case_validate(bp_case *c, int modes_only, bp_case_error *err)
 {
     parse_ctx p;
@@ -1259,7 +1363,7 @@ static int load_stream(FILE *fp, const char *path, int n_set, const char *const 
     for (int i = 0; i < n_set; ++i)
         if (set_with_ctx(&p, set[i]))
             return BP_ERR_INPUT;
-    return modes_only == BP_CASE_PARSE_ONLY ? 0 : validate_ctx(&p, modes_only);
+    return modes_only == BP_CASE_PARSE_ONLY ? 0 : validate_and_blame(&p, modes_only);
 }
 
 /* Defaults, then the case's path and name (the basename without its extension).  A path

@@ -365,7 +365,27 @@ static void add_warning(bp_run_result *r, const char *text)
         snprintf(r->warnings[r->n_warnings++], sizeof r->warnings[0], "%s", text);
 }
 
-/* The snapshot times after t_end (named, as many as fit) and the model's caveat. */
+/* A record or a move that outlasts the run: the part after solver.t_end_s is not used
+ * (a move's residual swing has nothing to measure), docs/base-motion.md §1, §3. */
+static void add_motion_warning(const bp_case *c, const bp_model *m, bp_run_result *r)
+{
+    const bp_motion *mo = m->motion;
+    if (!mo || !(mo->end_s > c->t_end_s))
+        return;
+    char buf[sizeof r->warnings[0]];
+    if (mo->kind == BP_MOTION_MOVE)
+        snprintf(buf, sizeof buf, "base.motion = move: the run ends at solver.t_end_s = %g s, "
+                 "before the move does (at %g s): the support has not arrived, and there is "
+                 "no residual swing to report", c->t_end_s, mo->end_s);
+    else
+        snprintf(buf, sizeof buf, "base.record_file = %.200s: the run ends at solver.t_end_s "
+                 "= %g s, before the record's last sample (at %g s): the rest of the record "
+                 "is not used", c->record_file, c->t_end_s, mo->end_s);
+    add_warning(r, buf);
+}
+
+/* The snapshot times after t_end (named, as many as fit), the motion that outlasts the
+ * run and the model's caveat. */
 static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
 {
     int in = snapshots_in_run(c);
@@ -382,6 +402,7 @@ static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
                  o + 40 >= sizeof buf ? ", ..." : "");
         add_warning(r, buf);
     }
+    add_motion_warning(c, m, r);
     if (m->warning)
         add_warning(r, m->warning);
 }
