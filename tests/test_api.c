@@ -274,7 +274,11 @@ static void test_modes(void)
     bpsim_table *t = NULL, *sh = NULL;
     bpsim_error e;
     CHECK("modes", c && !bpsim_modes(c, BPSIM_MODES_FLEX, 6, &t, &e));
-    CHECK("six modes, eight columns", bpsim_table_nrows(t) == 6 && bpsim_table_ncols(t) == 8);
+    /* modes.csv's eight columns, then Njj_kg, Nbj_kg: Njj, Nbj under names with the unit */
+    CHECK("six modes, ten columns", bpsim_table_nrows(t) == 6 && bpsim_table_ncols(t) == 10);
+    int jn = bpsim_table_find(t, "Nbj_kg");
+    CHECK("Nbj_kg is in kg, as Nbj", jn == 9 && !strcmp(bpsim_table_unit(t, jn), "kg") &&
+                                     !strcmp(bpsim_table_unit(t, 7), "kg"));
     int jw = bpsim_table_find(t, "w_tilde");
     double w[6], g_max = 0;
     bpsim_table_column(t, jw, w);

@@ -119,7 +119,17 @@ python3 -c "import json,sys; d=json.load(open('$tmp/run/summary.json')); assert 
 ls -a "$tmp/run" | grep -q '^\..*\.tmp$' && bad "temporary files left" || ok "no temporary files left"
 expect 0 "" "modes -o" -- "$BPSIM" modes "$good" --modes 3 -o "$tmp/modes"
 h=$(head -1 "$tmp/modes/modes.csv")
-[ "$h" = "mode,omega_rad_s,w_tilde,kappa_over_pi,wL_over_wmx,log10_yp_over_wmx,Njj,Nbj" ] && ok "modes.csv header" || bad "modes header: $h"
+# the eight original columns, unchanged, then the N columns again under names with their
+# unit (every physical column names its SI unit)
+[ "$h" = "mode,omega_rad_s,w_tilde,kappa_over_pi,wL_over_wmx,log10_yp_over_wmx,Njj,Nbj,Njj_kg,Nbj_kg" ] && ok "modes.csv header" || bad "modes header: $h"
+awk -F, 'NR > 1 && ($7 != $9 || $8 != $10) { bad = 1 } END { exit bad || NR < 4 }' \
+  "$tmp/modes/modes.csv" && ok "modes.csv: Njj_kg, Nbj_kg repeat Njj, Nbj" || bad "modes.csv N columns differ"
+expect 0 "" "modes --cable -o" -- "$BPSIM" modes "$root/cases/cable-fig7.ini" --cable --modes 3 -o "$tmp/mcab"
+[ "$(head -1 "$tmp/mcab/cable_modes.csv")" = "mode,omega_rad_s,k_lc,Njj,Nbj,Njj_kg,Nbj_s2" ] &&
+  ok "cable_modes.csv header (Njj_kg, Nbj_s2 appended)" || bad "cable_modes header: $(head -1 "$tmp/mcab/cable_modes.csv")"
+expect 0 "" "modes --axial -o" -- "$BPSIM" modes "$root/cases/axial-fig9.ini" --axial --modes 3 -o "$tmp/max"
+[ "$(head -1 "$tmp/max/axial_modes.csv")" = "mode,omega_rad_s,Njj,Nbj,Njj_kg,Nbj_s2" ] &&
+  ok "axial_modes.csv header (Njj_kg, Nbj_s2 appended)" || bad "axial_modes header: $(head -1 "$tmp/max/axial_modes.csv")"
 [ "$(head -1 "$tmp/modes/shapes.csv")" = "x_m,psi_1,psi_2,psi_3" ] && ok "shapes.csv header" || bad "shapes header"
 expect 0 "" "modes sweep" -- "$BPSIM" modes --kappa-o 0.5:4:8 --mu-r 50 --modes 2 -o "$tmp/sw"
 [ "$(head -1 "$tmp/sw/modes_sweep.csv")" = "kappa_o,mu_r,w_tilde_1,kappa_over_pi_1,wL_over_wmx_1,log10_yp_over_wmx_1,w_tilde_2,kappa_over_pi_2,wL_over_wmx_2,log10_yp_over_wmx_2" ] \

@@ -140,7 +140,7 @@ static int sweep_rows(bp_table *t, double k0, double k1, int np, double mu_r, in
         row[0] = ko;
         row[1] = mu_r;
         for (int j = 0; j < nm; ++j) {
-            double mr[8];
+            double mr[BP_MODETABLE_FLEX_COLS];
             bp_modetable_flex_row(m, j, mr);
             memcpy(row + 2 + 4 * j, mr + 2, 4 * sizeof(double));
         }

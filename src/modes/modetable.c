@@ -6,13 +6,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static const char *const flex_cols[8] = {"mode", "omega_rad_s", "w_tilde", "kappa_over_pi",
-                                         "wL_over_wmx", "log10_yp_over_wmx", "Njj", "Nbj"};
-const char *const bp_modetable_flex_units[8] = {"1", "rad/s", "1", "1", "1", "1", "kg", "kg"};
-static const char *const cable_cols[5] = {"mode", "omega_rad_s", "k_lc", "Njj", "Nbj"};
-const char *const bp_modetable_cable_units[5] = {"1", "rad/s", "1", "kg", "s^2"};
-static const char *const axial_cols[4] = {"mode", "omega_rad_s", "Njj", "Nbj"};
-const char *const bp_modetable_axial_units[4] = {"1", "rad/s", "kg", "s^2"};
+/* The N columns first had no unit in their names (Njj, Nbj); the same values follow
+ * under names with the unit (Njj_kg, ...), the old names kept for the files' readers. */
+static const char *const flex_cols[BP_MODETABLE_FLEX_COLS] = {
+    "mode", "omega_rad_s", "w_tilde", "kappa_over_pi", "wL_over_wmx", "log10_yp_over_wmx",
+    "Njj", "Nbj", "Njj_kg", "Nbj_kg"};
+const char *const bp_modetable_flex_units[BP_MODETABLE_FLEX_COLS] = {
+    "1", "rad/s", "1", "1", "1", "1", "kg", "kg", "kg", "kg"};
+static const char *const cable_cols[BP_MODETABLE_CABLE_COLS] = {
+    "mode", "omega_rad_s", "k_lc", "Njj", "Nbj", "Njj_kg", "Nbj_s2"};
+const char *const bp_modetable_cable_units[BP_MODETABLE_CABLE_COLS] = {
+    "1", "rad/s", "1", "kg", "s^2", "kg", "s^2"};
+static const char *const axial_cols[BP_MODETABLE_AXIAL_COLS] = {
+    "mode", "omega_rad_s", "Njj", "Nbj", "Njj_kg", "Nbj_s2"};
+const char *const bp_modetable_axial_units[BP_MODETABLE_AXIAL_COLS] = {
+    "1", "rad/s", "kg", "s^2", "kg", "s^2"};
 
 void bp_modetable_flex_row(const bp_flexmodes *m, int j, double *row)
 {
@@ -22,8 +30,8 @@ void bp_modetable_flex_row(const bp_flexmodes *m, int j, double *row)
     row[3] = m->kappa[j] / M_PI;
     row[4] = m->psi_tip[j];
     row[5] = m->p.pendulum ? log10(fabs(m->Y_m[j])) : -INFINITY;
-    row[6] = m->Njj_kg[j];
-    row[7] = m->Nbj_kg[j];
+    row[6] = row[8] = m->Njj_kg[j];
+    row[7] = row[9] = m->Nbj_kg[j];
 }
 
 /* shapes.csv: x_m, psi_1..psi_n at the stations, then the pendulum mass (amplitude Y_j) */
@@ -84,9 +92,9 @@ int bp_modetable_flex(const bp_case *c, int n_modes, bp_table *modes, bp_table *
         snprintf(err, errlen, "%s: the eigenset could not be computed", c->path);
         return BP_ERR_SOLVER;
     }
-    int rc = bp_table_init(modes, 8, flex_cols);
+    int rc = bp_table_init(modes, BP_MODETABLE_FLEX_COLS, flex_cols);
     for (int j = 0; j < nm && !rc; ++j) {
-        double row[8];
+        double row[BP_MODETABLE_FLEX_COLS];
         bp_modetable_flex_row(m, j, row);
         rc = bp_table_add_row(modes, row);
     }
@@ -121,9 +129,11 @@ int bp_modetable_cable(const bp_case *c, int n_modes, bp_table *t, bp_cablemodes
         snprintf(err, errlen, "%s: the cable eigenset could not be computed", c->path);
         return BP_ERR_SOLVER;
     }
-    int rc = bp_table_init(t, 5, cable_cols);
+    int rc = bp_table_init(t, BP_MODETABLE_CABLE_COLS, cable_cols);
     for (int j = 0; j < nm && !rc; ++j) {
-        double row[5] = {j + 1, m->omega_rad_s[j], m->k_lc[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        double row[BP_MODETABLE_CABLE_COLS] = {j + 1, m->omega_rad_s[j], m->k_lc[j],
+                                               m->Njj_kg[j], m->Nbj_s2[j], m->Njj_kg[j],
+                                               m->Nbj_s2[j]};
         rc = bp_table_add_row(t, row);
     }
     if (rc || !set)
@@ -146,9 +156,10 @@ int bp_modetable_axial(const bp_case *c, int n_modes, bp_table *t, bp_axialmodes
         snprintf(err, errlen, "%s: the extensional eigenset could not be computed", c->path);
         return BP_ERR_SOLVER;
     }
-    int rc = bp_table_init(t, 4, axial_cols);
+    int rc = bp_table_init(t, BP_MODETABLE_AXIAL_COLS, axial_cols);
     for (int j = 0; j < nm && !rc; ++j) {
-        double row[4] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j], m->Nbj_s2[j]};
+        double row[BP_MODETABLE_AXIAL_COLS] = {j + 1, m->omega_rad_s[j], m->Njj_kg[j],
+                                               m->Nbj_s2[j], m->Njj_kg[j], m->Nbj_s2[j]};
         rc = bp_table_add_row(t, row);
     }
     if (rc || !set)

@@ -13,13 +13,18 @@
 #include "modes/flexmodes.h"
 #include "io/table.h"
 
-/* The units of the columns of each table (the names of modes.csv's N columns carry
- * none, a public interface kept as it is). */
-extern const char *const bp_modetable_flex_units[8];
-extern const char *const bp_modetable_cable_units[5];
-extern const char *const bp_modetable_axial_units[4];
+#define BP_MODETABLE_FLEX_COLS 10
+#define BP_MODETABLE_CABLE_COLS 7
+#define BP_MODETABLE_AXIAL_COLS 6
 
-/* Row j of modes.csv (8 values) from the eigenset m. */
+/* The units of the columns of each table.  The N columns are there twice: first under
+ * their old names without a unit (Njj, Nbj: a public interface kept as it is), then
+ * under names that carry it (Njj_kg, Nbj_kg; Nbj_s2 for the cable and axial sets). */
+extern const char *const bp_modetable_flex_units[BP_MODETABLE_FLEX_COLS];
+extern const char *const bp_modetable_cable_units[BP_MODETABLE_CABLE_COLS];
+extern const char *const bp_modetable_axial_units[BP_MODETABLE_AXIAL_COLS];
+
+/* Row j of modes.csv (BP_MODETABLE_FLEX_COLS values) from the eigenset m. */
 void bp_modetable_flex_row(const bp_flexmodes *m, int j, double *row);
 
 /* The beam-pendulum eigenset of c (n_modes 0: model.flex_modes) as modes.csv's table and,
