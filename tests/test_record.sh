@@ -137,6 +137,22 @@ rm -rf "$tmp/out"
   [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&
   ok "a run to the record's end does not warn" || bad "run to the record's end: $(cat "$tmp/err")"
 
+# the help of run, sweep and converge names the base motions' and the solvers' keys
+"$BPSIM" run --help > "$tmp/help" 2>&1
+miss=""
+for w in "base.motion = sine" "record (base.record_file" record_scale base.move_ \
+    "solver.method = bdf | adams | exact | erk | auto" "solver.error_norm = component | response" \
+    docs/base-motion.md; do
+  grep -qF -- "$w" "$tmp/help" || miss="$miss '$w'"
+done
+[ -z "$miss" ] && ok "bpsim run --help names the motions, solver.method and error_norm" ||
+  bad "bpsim run --help lacks$miss"
+"$BPSIM" sweep --help 2>&1 | tr '\n' ' ' | grep -qF -- "--vary base.record_file=a.at2,b.at2 (relative to the case file" &&
+  "$BPSIM" sweep --help 2>&1 | grep -qF -- "--vary base.record_scale=" &&
+  ok "bpsim sweep --help shows a record suite and a scale sweep" || bad "bpsim sweep --help: no record suite"
+"$BPSIM" converge --help 2>&1 | grep -qF -- "--methods LIST       bdf,adams,erk" &&
+  ok "bpsim converge --help lists erk" || bad "bpsim converge --help lacks erk"
+
 # a good CSV: header, comments, CRLF, non-uniform times; t_end = record end + pad
 printf 'time_s,acc_m_s2\r\n# a comment\r\n0,0\r\n0.5,1\r\n0.7,-1\r\n1.5,0\r\n' > "$tmp/rec.csv"
 "$BPSIM" run "$tmp/case.ini" --set base.record_pad_s=2 -o "$tmp/good" >/dev/null 2>"$tmp/err" &&

@@ -88,6 +88,15 @@ const cli_command cli_cmd_run = {
     .synopsis = "CASE [--set S.K=V]... [-o DIR]",
     .summary = "integrate the case's model; writes DIR/history.csv, DIR/snapshots.csv,\n"
                "DIR/summary.json (default DIR: out/<case name>)",
+    .notes = "The case file's keys: bpsim keys (docs/keys.md).  The support moves by\n"
+             "base.motion = sine (paper Eq. (20)) | record (base.record_file, a CSV or PEER AT2\n"
+             "ground-motion record relative to the case file; base.record_format,\n"
+             "record_quantity, record_scale, baseline, record_pad_s) | move (base.move_*: a\n"
+             "trapezoidal or S-curve point-to-point move); docs/base-motion.md.  The\n"
+             "integrator: solver.method = bdf | adams | exact | erk | auto and\n"
+             "solver.error_norm = component | response (docs/solvers.md).\n"
+             "exit status: 0 written, 2 bad input, 3 solver failure, 4 output not written,\n"
+             "5 out of memory, 128+N ended by signal N\n",
     .opts = run_opts,
     .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
     .run = run_main,

@@ -267,7 +267,10 @@ const cli_command cli_cmd_sweep = {
     .summary = "parameter sweep on N workers (resumable; docs/batch.md); DIR/sweep.csv",
     .notes = "SPEC: a:b:n (n values from a to b), log:a:b:n (geometric), a,b,c (a list of any\n"
              "values).  Derived keys beam.kappa_o (sets EI_Nm2) and beam.mu_r (sets\n"
-             "pendulum.mass_kg) may be varied like any key (--set semantics).\n"
+             "pendulum.mass_kg) may be varied like any key (--set semantics).  A record suite:\n"
+             "--vary base.record_file=a.at2,b.at2 (relative to the case file; the sweep's\n"
+             "fingerprint covers the records' bytes) and --vary base.record_scale=0.5,1\n"
+             "(docs/base-motion.md, section 5).\n"
              "exit status: 0 every point ok; 2 bad input; 3 some point failed (its row says why;\n"
              "sweep.csv is still written); 4 output not written; 128+signal interrupted (the\n"
              "points stored so far are kept: rerun with --resume)\n",
