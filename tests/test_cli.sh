@@ -187,6 +187,17 @@ expect 2 "unknown option --set" "keys --set refused" -- "$BPSIM" keys --set a.b=
 expect 2 "unknown option --vary" "modes --vary refused" -- "$BPSIM" modes "$good" --vary beam.mu_r=1
 expect 2 "unknown option --resume" "compare --resume refused" -- "$BPSIM" compare "$good" --resume
 expect 2 "unknown option --models" "converge --models refused" -- "$BPSIM" converge "$good" --models linear
+# a bad or repeated ladder item is named with what is allowed (a repeat would run the
+# ladder twice and fit its slope to doubled points)
+expect 2 "converge: --methods erk,foo: 'foo' is not one of bdf,adams,erk" "converge --methods erk,foo names foo" -- \
+  "$BPSIM" converge "$good" --methods erk,foo --no-plot -o "$tmp/o"
+expect 2 "converge: --methods bdf,erk,bdf: 'bdf' is repeated; each once, from bdf,adams,erk" \
+  "converge --methods bdf,erk,bdf refused" -- "$BPSIM" converge "$good" --methods bdf,erk,bdf --no-plot -o "$tmp/o"
+expect 2 "converge: --solvers klu,klu: 'klu' is repeated; each once, from dense,klu,auto" \
+  "converge --solvers klu,klu refused" -- "$BPSIM" converge "$good" --solvers klu,klu --no-plot -o "$tmp/o"
+expect 2 "converge: --methods '': expected a comma-separated list of bdf,adams,erk" \
+  "converge --methods '' refused" -- "$BPSIM" converge "$good" --methods "" --no-plot -o "$tmp/o"
+[ -e "$tmp/o" ] && bad "a refused converge left output" || ok "refused converge studies wrote nothing"
 [ -e "$tmp/o" ] && bad "a refused option left output behind" || ok "refused options wrote nothing"
 expect 0 "" "run --output=DIR --set=K=V" -- "$BPSIM" run "$good" --output="$tmp/eq" --set=solver.t_end_s=0.5
 [ "$(wc -l < "$tmp/eq/history.csv")" -eq 7 ] && ok "--set=K=V applied" || bad "--set=K=V not applied"

@@ -388,6 +388,39 @@ typedef struct {
     const char *modes_key;
 } conv_plan;
 
+/* The n items of option opt (given as text) are each one of allowed (NULL-ended) and
+ * none is repeated (a repeat would run the same ladder twice and fit its slope to
+ * doubled points); otherwise says which item and what is allowed.  Returns 0 or -1. */
+static int check_list(const char *opt, const char *text, char items[][32], int n,
+                      const char *const *allowed)
+{
+    const char *note = strcmp(opt, "--methods") ? ""
+                     : " (the exact closed form is the reference, not a ladder method)";
+    char all[64] = "";
+    for (int k = 0; allowed[k]; ++k)
+        snprintf(all + strlen(all), sizeof all - strlen(all), "%s%s", k ? "," : "", allowed[k]);
+    if (n < 1) {
+        fprintf(stderr, "bpsim converge: %s '%s': expected a comma-separated list of %s, "
+                "each once%s\n", opt, text, all, note);
+        return -1;
+    }
+    for (int i = 0; i < n; ++i) {
+        int known = 0;
+        for (int k = 0; allowed[k]; ++k)
+            known |= !strcmp(items[i], allowed[k]);
+        const char *why = !known ? "is not one of" : NULL;
+        for (int j = 0; j < i && !why; ++j)
+            if (!strcmp(items[i], items[j]))
+                why = "is repeated; each once, from";
+        if (why) {
+            fprintf(stderr, "bpsim converge: %s %s: '%s' %s %s%s\n", opt, text, items[i], why,
+                    all, note);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* Parse --rtol, --methods and --solvers into P; returns 0 or CLI_EXIT_BADINPUT. */
 static int parse_ladders(const conv_args *a, conv_plan *P)
 {
@@ -400,19 +433,11 @@ static int parse_ladders(const conv_args *a, conv_plan *P)
     }
     int n_meth = split_list(a->methods, P->methods, 4);
     int n_sol = split_list(a->solvers, P->solvers, 4);
-    for (int i = 0; i < n_meth; ++i)
-        if (strcmp(P->methods[i], "bdf") && strcmp(P->methods[i], "adams") &&
-            strcmp(P->methods[i], "erk"))
-            n_meth = -1;
-    for (int i = 0; i < n_sol; ++i)
-        if (strcmp(P->solvers[i], "dense") && strcmp(P->solvers[i], "klu") &&
-            strcmp(P->solvers[i], "auto"))
-            n_sol = -1;
-    if (n_meth < 1 || n_sol < 1) {
-        fprintf(stderr, "bpsim converge: --methods takes bdf,adams,erk and --solvers "
-                "dense,klu,auto (the exact closed form is the reference, not a ladder method)\n");
+    static const char *const meths[] = {"bdf", "adams", "erk", NULL};
+    static const char *const sols[] = {"dense", "klu", "auto", NULL};
+    if (check_list("--methods", a->methods, P->methods, n_meth, meths) ||
+        check_list("--solvers", a->solvers, P->solvers, n_sol, sols))
         return CLI_EXIT_BADINPUT;
-    }
     P->n_meth = n_meth;
     P->n_sol = n_sol;
     return 0;
