@@ -11,8 +11,9 @@
  * 3. CVODE against the exact path, for the synthetic record and for both moves, with the
  *    bound of test_linear.c (200 rtol max|wL|); and stopping at every sample against only
  *    at the kinks of f' (the measurement of docs/base-motion.md §2.2).
- * 4. A rigid move of a stiff beam leaves the pendulum swinging with the closed-form
- *    residual amplitude of a pendulum under the profile's acceleration,
+ * 4. A rigid move of a stiff beam leaves the base and the beam's tip displaced by D and
+ *    the pendulum swinging with the closed-form residual amplitude of a pendulum under
+ *    the profile's acceleration,
  *    R = (4A/w^2) |sin(w T1/2) sin(w D/(2V))| |sinc(w tj/2)|, T1 = V/A, tj = A/J.
  * 5. The delayed and coupled models run the same move: small-amplitude limits of the
  *    linear model's closed form. */
@@ -285,6 +286,19 @@ static void test_residual_swing(void)
                 if (bp_table_at(&r.history, i, 0) >= t_end_move)
                     pk = fmax(pk, fabs(bp_table_at(&r.history, i, cy) -
                                        bp_table_at(&r.history, i, cb)));
+            /* the support ends displaced by D and the stiff beam's tip with it, up to the
+             * undamped ringing of its modes: each jump A of f'' leaves mode j ringing at
+             * about |N~_j psi_j(lb)| A / w_j^2, the first cantilever mode dominant
+             * (w_1 = 1.8751^2 sqrt(EI / (m lb^4)), tip participation ~1.57), so the
+             * tip stays within 10 A / w_1^2 of D (1.5e-6 m here) */
+            long last = r.history.nrows - 1;
+            int cw = col(&r.history, "wL_m");
+            double w1 = 1.8751 * 1.8751 * sqrt(c.EI_Nm2 / (c.mass_per_length_kg_m *
+                                                             pow(c.length_m, 4)));
+            CHECK_ABS("rigid move: the base ends displaced by D",
+                      bp_table_at(&r.history, last, cb) - D, 0.0, 1e-12 * fabs(D));
+            CHECK_ABS("rigid move: the beam's tip ends within 10 A/w1^2 of D",
+                      bp_table_at(&r.history, last, cw) - D, 0.0, 10 * A / (w1 * w1));
             printf("  rigid %s move (%s): residual |yp - f| = %.9f m, closed form %.9f m\n",
                    s ? "S-curve" : "trapezoidal", m ? "bdf" : "exact", pk, R);
             CHECK_REL(s ? "S-curve: residual swing = closed form"
