@@ -137,6 +137,22 @@ rm -rf "$tmp/out"
   [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&
   ok "a run to the record's end does not warn" || bad "run to the record's end: $(cat "$tmp/err")"
 
+# a relative record path resolves against the case file's directory, never the working
+# directory: from another directory holding a different rec.csv, with --set too
+mkdir -p "$tmp/cwd" "$tmp/cased"
+printf '0,0\n0.5,1\n1,0\n' > "$tmp/cased/rec.csv"
+printf '0,0\n0.5,-7\n1,0\n' > "$tmp/cwd/rec.csv"
+sed 's/^record_file = .*/record_file = rec.csv/' "$tmp/case.ini" > "$tmp/cased/c.ini"
+cp "$tmp/cased/c.ini" "$tmp/cwd/c.ini"
+bin=$(cd "$(dirname "$BPSIM")" && pwd)/$(basename "$BPSIM")
+for how in "" "--set base.record_file=rec.csv"; do
+  rm -rf "$tmp/rel"
+  (cd "$tmp/cwd" && "$bin" run ../cased/c.ini $how -o ../rel >/dev/null 2>"$tmp/err") &&
+    grep -q '"peak_acc_m_s2":	1$' "$tmp/rel/summary.json" &&
+    ok "record_file rec.csv ${how:+(by --set) }read beside the case file, not in the working directory" ||
+    bad "relative record ${how}: $(cat "$tmp/err") $(grep peak_acc "$tmp/rel/summary.json" 2>/dev/null)"
+done
+
 # the help of run, sweep and converge names the base motions' and the solvers' keys
 "$BPSIM" run --help > "$tmp/help" 2>&1
 miss=""
