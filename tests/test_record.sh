@@ -132,6 +132,14 @@ warned "--set solver.t_end_s=0.6" "base.record_file = rec.csv: the run ends at s
   "a run shorter than its record warns"
 warned "$mv --set solver.t_end_s=1.5" "base.motion = move: the run ends at solver.t_end_s = 1.5 s, before the move does (at 2 s)" \
   "a run shorter than its move warns"
+# keys of a motion the case does not run: a forgotten base.motion = record would run the
+# sine (or the record) without a word
+warned "--set base.amplitude_m=0.01 --set base.frequency_hz=1 --set solver.t_end_s=1" \
+  "base.motion = record: base.amplitude_m (sine), base.frequency_hz (sine) not used" \
+  "a record case with the sine's keys warns"
+warned "--set base.motion=sine --set base.amplitude_m=0.01 --set base.frequency_hz=1 --set base.move_distance_m=2 --set solver.t_end_s=1" \
+  "base.motion = sine: base.record_file (record), base.move_distance_m (move) not used" \
+  "a sine case with a record file and a move distance warns"
 rm -rf "$tmp/out"
 "$BPSIM" run "$tmp/case.ini" --set solver.t_end_s=1 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
   [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&

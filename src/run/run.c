@@ -384,8 +384,38 @@ static void add_motion_warning(const bp_case *c, const bp_model *m, bp_run_resul
     add_warning(r, buf);
 }
 
+/* Keys of a motion the case does not run (base.record_file in a sine case: a forgotten
+ * base.motion = record would otherwise run the sine without a word); only the keys
+ * without a default can be told apart from not given.  Cable and axial models have no
+ * base. */
+static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
+{
+    if (c->type == BP_MODEL_CABLE || c->type == BP_MODEL_AXIAL)
+        return;
+    struct { int motion, given; const char *key; } k[] = {
+        {BP_BASE_SINE, isfinite(c->amplitude_m), "amplitude_m"},
+        {BP_BASE_SINE, isfinite(c->frequency_hz), "frequency_hz"},
+        {BP_BASE_RECORD, c->record_file[0] != 0, "record_file"},
+        {BP_BASE_RECORD, isfinite(c->record_scale), "record_scale"},
+        {BP_BASE_MOVE, isfinite(c->move_distance_m), "move_distance_m"},
+        {BP_BASE_MOVE, isfinite(c->move_max_speed_m_s), "move_max_speed_m_s"},
+        {BP_BASE_MOVE, isfinite(c->move_max_accel_m_s2), "move_max_accel_m_s2"}};
+    static const char *const motion[3] = {"sine", "record", "move"};
+    char buf[sizeof r->warnings[0]];
+    size_t o = 0;
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; ++i)
+        if (k[i].given && k[i].motion != (int)c->motion)
+            o += (size_t)snprintf(buf + o, sizeof buf - o, "%sbase.%s (%s)", o ? ", " : "",
+                                  k[i].key, motion[k[i].motion]);
+    if (!o)
+        return;
+    char w[sizeof r->warnings[0]];
+    snprintf(w, sizeof w, "base.motion = %s: %.300s not used", motion[c->motion], buf);
+    add_warning(r, w);
+}
+
 /* The snapshot times after t_end (named, as many as fit), the motion that outlasts the
- * run and the model's caveat. */
+ * run, keys of another motion and the model's caveat. */
 static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
 {
     int in = snapshots_in_run(c);
@@ -403,6 +433,7 @@ static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
         add_warning(r, buf);
     }
     add_motion_warning(c, m, r);
+    add_unused_motion_keys(c, r);
     if (m->warning)
         add_warning(r, m->warning);
 }
