@@ -26,6 +26,7 @@
 #include "io/case.h"
 #include "batch/converge.h"
 #include "models/model.h"
+#include "run/blasthreads.h"
 #include "run/run.h"
 #include "support/check.h"
 
@@ -166,6 +167,10 @@ static int load(const char *path, int n, const char *const *set, bp_case *c)
 int main(void)
 {
     bp_check_begin("test_converge");
+    /* The runs re-done here must round as the CLI's did: bpsim runs with one BLAS
+     * thread (cli/blas_threads.c), and OpenBLAS's threaded kernels sum in another order,
+     * which moves a CVODE error of 1e-8 by 0.5 % (the check below is to 1e-8). */
+    bp_blas_single_thread();
     char dir[] = "/tmp/bpsim-test-converge-XXXXXX";
     if (!mkdtemp(dir)) return 1;
     char case_path[256], out[256], out2[256], csv[300], txt[300];
