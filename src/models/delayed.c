@@ -64,26 +64,30 @@ static const char *const delayed_cols[N_COLS_BASE + 1] = {
     "t_s", "base_m", "wL_m", "wL_rel_m", "yp_m", "phi_rad", "dwL_dt_m_s", "Q_N",
     "Fc_N", "dTc_pivot_N", "dQ_N", "dwL_m", "dQ_xxL_N", "Tb_tip_N"};
 
-/* Kinematics of the linear pendulum from the flexural block. */
+/* Kinematics of the linear pendulum from the flexural block; fdd is the base
+ * acceleration at the same time (bp_base_eval computes all three at once, so one call
+ * per RHS serves rate_dot as well). */
 typedef struct {
-    double f, fd, wL, wLd, yp, ypd, angle, rate;
+    double f, fd, fdd, wL, wLd, yp, ypd, angle, rate;
 } kin;
 
 static void kinematics(const delayed_impl *D, double t, const double *y, kin *k)
 {
-    bp_base_eval(&D->base, t, &k->f, &k->fd, NULL);
-    k->wL = k->f;
-    k->wLd = k->fd;
-    k->yp = k->f;
-    k->ypd = k->fd;
+    bp_base_eval(&D->base, t, &k->f, &k->fd, &k->fdd);
+    double wL = k->f, wLd = k->fd, yp = k->f, ypd = k->fd;
+    const double *psi = D->flex->psi_tip, *Y = D->flex->Y_m;
     for (int j = 0; j < D->fb.n; ++j) {
         double a, ad;
         bp_modalblock_rel(&D->fb, y, j, k->f, k->fd, &a, &ad);
-        k->wL += a * D->flex->psi_tip[j];
-        k->wLd += ad * D->flex->psi_tip[j];
-        k->yp += a * D->flex->Y_m[j];
-        k->ypd += ad * D->flex->Y_m[j];
+        wL += a * psi[j];
+        wLd += ad * psi[j];
+        yp += a * Y[j];
+        ypd += ad * Y[j];
     }
+    k->wL = wL;
+    k->wLd = wLd;
+    k->yp = yp;
+    k->ypd = ypd;
     if (D->use_phi) {
         k->angle = k->yp / D->lc;
         k->rate = k->ypd / D->lc;
@@ -98,18 +102,18 @@ static double pivot_tension(const delayed_impl *D, const double *y, double Fc)
     return D->EA_c * bp_modalblock_sum(&D->cb, y, Fc, D->dpsi_c0) + Fc;
 }
 
-/* rate' from the flexural accelerations ydot (for Fc' = 2 mp lc rate rate'). */
-static double rate_dot(const delayed_impl *D, double t, const double *y, const double *ydot)
+/* rate' from the flexural accelerations ydot and the base acceleration fdd (for
+ * Fc' = 2 mp lc rate rate'). */
+static double rate_dot(const delayed_impl *D, double fdd, const double *ydot)
 {
-    double fdd;
-    bp_base_eval(&D->base, t, NULL, NULL, &fdd);
     double wLdd = fdd, ypdd = fdd;
+    const double *psi = D->flex->psi_tip, *Y = D->flex->Y_m, *nb = D->nb_flex;
+    const double *acc = ydot + D->fb.off + 1;
     for (int j = 0; j < D->fb.n; ++j) {
-        double add = ydot[D->fb.off + 2 * j + 1] - D->nb_flex[j] * fdd;
-        wLdd += add * D->flex->psi_tip[j];
-        ypdd += add * D->flex->Y_m[j];
+        double add = acc[2 * j] - nb[j] * fdd;
+        wLdd += add * psi[j];
+        ypdd += add * Y[j];
     }
-    (void)y;
     return D->use_phi ? ypdd / D->lc : (ypdd - wLdd) / D->lc;
 }
 
@@ -131,7 +135,7 @@ static int delayed_rhs(double t, const double *y, double *ydot, void *user)
     bp_modalblock_rhs(&D->fb, y, k.f, k.fd, ydot);
     for (int j = 0; j < D->fb.n; ++j)
         ydot[D->fb.off + 2 * j + 1] += D->tip_over_njj[j] * P;
-    double Fcd = 2.0 * D->mp * D->lc * k.rate * rate_dot(D, t, y, ydot);
+    double Fcd = 2.0 * D->mp * D->lc * k.rate * rate_dot(D, k.fdd, ydot);
     bp_modalblock_rhs(&D->cb, y, Fc, Fcd, ydot);
     if (D->axial_on)
         bp_modalblock_rhs(&D->ab, y, Fc, Fcd, ydot);
@@ -193,7 +197,7 @@ static int delayed_store(double t, const double *y, const double *ydot, double *
     kin k;
     kinematics(D, t, y, &k);
     double Fc = D->mp * D->lc * k.rate * k.rate;
-    double rd = rate_dot(D, t, y, ydot);
+    double rd = rate_dot(D, k.fdd, ydot);
     double Fcd = 2.0 * D->mp * D->lc * k.rate * rd;
     double T = pivot_tension(D, y, Fc);
     double Td = Fcd;
@@ -233,10 +237,8 @@ static int delayed_output(bp_model *m, double t, const double *y, double *row)
     int col = N_COLS_BASE;
     if (D->axial_on)
         row[col++] = D->EA_b * bp_modalblock_sum(&D->ab, y, Fc, D->dpsi_ab_tip) + Fc;
-    double fdd;
-    bp_base_eval(&D->base, t, NULL, NULL, &fdd);
     row[col] = k.fd;
-    row[col + 1] = fdd;
+    row[col + 1] = k.fdd;
     return 0;
 }
 

@@ -12,19 +12,6 @@ void bp_modalblock_init(bp_modalblock *mb, const bp_layout *L, bp_block b,
     mb->slot0 = -1;
 }
 
-void bp_modalblock_rhs(const bp_modalblock *mb, const double *y, double s, double s_dot,
-                       double *ydot)
-{
-    const double *yb = y + mb->off;
-    double *yd = ydot + mb->off;
-    for (int j = 0; j < mb->n; ++j) {
-        double w = mb->omega_rad_s[j], cz = 2.0 * mb->zeta * w;
-        yd[2 * j] = yb[2 * j + 1];
-        yd[2 * j + 1] = -w * w * yb[2 * j] - cz * yb[2 * j + 1] +
-                        mb->nb_over_njj[j] * (w * w * s + cz * s_dot);
-    }
-}
-
 int bp_modalblock_pattern(bp_modalblock *mb, bp_jacpattern *p)
 {
     for (int j = 0; j < mb->n; ++j) {
@@ -49,20 +36,3 @@ void bp_modalblock_jac(const bp_modalblock *mb, double *slot_vals)
     }
 }
 
-void bp_modalblock_rel(const bp_modalblock *mb, const double *y, int j, double s, double s_dot,
-                       double *a, double *ad)
-{
-    const double *yb = y + mb->off;
-    *a = yb[2 * j] - mb->nb_over_njj[j] * s;
-    if (ad)
-        *ad = yb[2 * j + 1] - mb->nb_over_njj[j] * s_dot;
-}
-
-double bp_modalblock_sum(const bp_modalblock *mb, const double *y, double s, const double *phi)
-{
-    const double *yb = y + mb->off;
-    double acc = 0.0;
-    for (int j = 0; j < mb->n; ++j)
-        acc += (yb[2 * j] - mb->nb_over_njj[j] * s) * phi[j];
-    return acc;
-}

@@ -21,17 +21,44 @@ typedef struct {
 /* Describe block `b` of layout L. */
 void bp_modalblock_init(bp_modalblock *mb, const bp_layout *L, bp_block b,
                         const double *omega_rad_s, const double *nb_over_njj, double zeta);
-/* ydot of the block's states for load s, s' (other forcing may be added by the caller). */
-void bp_modalblock_rhs(const bp_modalblock *mb, const double *y, double s, double s_dot,
-                       double *ydot);
+/* ydot of the block's states for load s, s' (other forcing may be added by the caller).
+ * Inline, with the block's fields in locals: it runs in every RHS evaluation, and the
+ * stores through ydot would otherwise reload them (docs/bench.md, the erk floor). */
+static inline void bp_modalblock_rhs(const bp_modalblock *mb, const double *y, double s,
+                                     double s_dot, double *ydot)
+{
+    const double *yb = y + mb->off, *om = mb->omega_rad_s, *nb = mb->nb_over_njj;
+    double *yd = ydot + mb->off, zeta = mb->zeta;
+    int n = mb->n;
+    for (int j = 0; j < n; ++j) {
+        double w = om[j], cz = 2.0 * zeta * w, q = yb[2 * j], v = yb[2 * j + 1];
+        yd[2 * j] = v;
+        yd[2 * j + 1] = -w * w * q - cz * v + nb[j] * (w * w * s + cz * s_dot);
+    }
+}
 /* Declare the block's 2x2 Jacobian entries (3 per mode) in p; returns 0 or -1. */
 int bp_modalblock_pattern(bp_modalblock *mb, bp_jacpattern *p);
 /* Write the block's Jacobian slot values. */
 void bp_modalblock_jac(const bp_modalblock *mb, double *slot_vals);
 /* Static-corrected relative coordinate a_j (and a_j' when ad != NULL). */
-void bp_modalblock_rel(const bp_modalblock *mb, const double *y, int j, double s, double s_dot,
-                       double *a, double *ad);
+static inline void bp_modalblock_rel(const bp_modalblock *mb, const double *y, int j,
+                                     double s, double s_dot, double *a, double *ad)
+{
+    const double *yb = y + mb->off;
+    *a = yb[2 * j] - mb->nb_over_njj[j] * s;
+    if (ad)
+        *ad = yb[2 * j + 1] - mb->nb_over_njj[j] * s_dot;
+}
 /* sum_j a_j phi_j for per-mode values phi (e.g. shapes at a point). */
-double bp_modalblock_sum(const bp_modalblock *mb, const double *y, double s, const double *phi);
+static inline double bp_modalblock_sum(const bp_modalblock *mb, const double *y, double s,
+                                       const double *phi)
+{
+    const double *yb = y + mb->off, *nb = mb->nb_over_njj;
+    double acc = 0.0;
+    int n = mb->n;
+    for (int j = 0; j < n; ++j)
+        acc += (yb[2 * j] - nb[j] * s) * phi[j];
+    return acc;
+}
 
 #endif

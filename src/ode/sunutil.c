@@ -31,10 +31,21 @@ void bp_sun_quiet_errors(int code, const char *module, const char *function, cha
     (void)code; (void)module; (void)function; (void)msg; (void)user;
 }
 
+/* Branch-free: x * 0 is 0 for a finite x and NaN for an infinity or a NaN, so the sums
+ * stay 0 exactly when every element is finite (four sums: independent additions).  It
+ * runs on every RHS evaluation, where isfinite's per-element branch cost as much as a
+ * modal block (docs/bench.md, the erk floor). */
 int bp_sun_any_nonfinite(const double *v, int n)
 {
-    for (int i = 0; i < n; ++i)
-        if (!isfinite(v[i]))
-            return 1;
-    return 0;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += v[i] * 0.0;
+        s1 += v[i + 1] * 0.0;
+        s2 += v[i + 2] * 0.0;
+        s3 += v[i + 3] * 0.0;
+    }
+    for (; i < n; ++i)
+        s0 += v[i] * 0.0;
+    return (s0 + s1) + (s2 + s3) != 0.0;
 }
