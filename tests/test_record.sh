@@ -59,6 +59,10 @@ bad_record neg.csv '-0.5,0\n0,1\n' "neg.csv:1: .*negative" "a negative start tim
 bad_record empty.csv '' "empty.csv.*empty record" "an empty record"
 bad_record header.csv 'time_s,acc\n# nothing\n' "header.csv.*empty record" "a header only"
 bad_record one.csv '0,1\n' "one.csv.*at least 2 samples" "a single sample"
+# a first line that begins with a number is a sample, never a header skipped in silence
+bad_record typo.csv '0.0.1,5\n0.5,1\n1,0\n' "typo.csv:1: .*time '0.0.1' is not a finite number" \
+  "a typo in the first sample (not taken for a header)"
+bad_record nan1.csv 'nan,5\n0.5,1\n' "nan1.csv:1: .*time 'nan' is not a finite number" "NaN in the first line"
 at2h='PEER\nEVENT\nACCELERATION TIME SERIES IN UNITS OF G\n'
 bad_record few.at2 "${at2h}NPTS=   5, DT=   .0100 SEC\n 0.1 0.2\n 0.3\n" \
   "few.at2:6: .*NPTS = 5 but the file has 3 values" "AT2: fewer values than NPTS"
@@ -160,6 +164,15 @@ for how in "" "--set base.record_file=rec.csv"; do
     ok "record_file rec.csv ${how:+(by --set) }read beside the case file, not in the working directory" ||
     bad "relative record ${how}: $(cat "$tmp/err") $(grep peak_acc "$tmp/rel/summary.json" 2>/dev/null)"
 done
+
+# a UTF-8 byte-order mark before the first sample: the sample is kept (it was read as a
+# header and dropped)
+printf '\357\273\2770,5\r\n0.5,1\r\n1,0\r\n' > "$tmp/rec.csv"
+rm -rf "$tmp/out"
+"$BPSIM" run "$tmp/case.ini" --set solver.t_end_s=1 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
+  grep -q '"samples":	3,' "$tmp/out/summary.json" && grep -q '"peak_acc_m_s2":	5$' "$tmp/out/summary.json" &&
+  ok "a byte-order mark before the first sample: 3 samples, peak 5 m/s^2" ||
+  bad "BOM record: $(cat "$tmp/err") $(grep -E 'samples|peak_acc' "$tmp/out/summary.json" 2>/dev/null)"
 
 # the help of run, sweep and converge names the base motions' and the solvers' keys
 "$BPSIM" run --help > "$tmp/help" 2>&1

@@ -155,6 +155,16 @@ static int csv_sample(bp_record *r, lines *L, char *s, int *prev_line, bp_record
     return 0;
 }
 
+/* The first content line is a header when its first field does not begin with a number
+ * ("time_s,acc"); one that does ("0.0.1,5", "nan,1") is a sample, checked as one, so
+ * that a typo in the first sample is an error, not a line silently skipped. */
+static int is_header(const char *s)
+{
+    char *end;
+    (void)strtod(s, &end);
+    return end == s;
+}
+
 static int parse_csv(lines *L, bp_record *r, bp_record_error *e)
 {
     long cap = 0;
@@ -163,13 +173,7 @@ static int parse_csv(lines *L, bp_record *r, bp_record_error *e)
         char *s = L->buf;
         if (!*s || *s == '#')
             continue;
-        double v;
-        char first[64];
-        size_t k = strcspn(s, ",");
-        snprintf(first, sizeof first, "%.*s", (int)(k < 63 ? k : 63), s);
-        for (size_t n = strlen(first); n && isspace((unsigned char)first[n - 1]);)
-            first[--n] = 0;
-        if (!content++ && number(first, &v))
+        if (!content++ && is_header(s))
             continue;                       /* the header line */
         if (r->n >= BP_RECORD_MAX_SAMPLES)
             return fail(e, L->line, "record too long: more than %ld samples",
@@ -275,6 +279,11 @@ int bp_record_parse(const char *text, size_t len, bp_record_format fmt, bp_recor
     lines *L = malloc(sizeof *L);
     if (!L)
         return -1;
+    /* a UTF-8 byte-order mark (spreadsheets write one) is not part of the first line */
+    if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) {
+        text += 3;
+        len -= 3;
+    }
     L->p = text;
     L->end = text + len;
     L->line = 0;
