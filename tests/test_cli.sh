@@ -214,6 +214,10 @@ for c in run modes compare sweep merge converge keys; do
     awk -v c="### bpsim $c" -v o="\`$o\`" '$0 == c { on = 1; next } /^### / { on = 0 } on && index($0, o) { f = 1 } END { exit !f }' "$docs" || miss="$miss $o"
   done
   [ -z "$miss" ] && ok "docs/cli.md lists every option of $c" || bad "docs/cli.md lacks $c:$miss"
+  # the option lines fit 80 columns, a long option's text starting below it in the column
+  long=$(awk '/^  -|^      --|^                           [^ ]/ && length > 80' "$tmp/help")
+  [ -z "$long" ] && ok "$c --help: the option lines fit 80 columns" ||
+    bad "$c --help: option lines over 80 columns: $long"
 done
 
 # standard output is an output like the files: a full disk or a closed stdout is an error

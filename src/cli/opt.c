@@ -299,7 +299,10 @@ void cli_print_help(const cli_command *cmd, FILE *out)
     for (const cli_opt *o = cmd->opts; o->name; ++o) {
         char head[96];
         opt_head(o, head, sizeof head);
-        fprintf(out, "  %-24s", head);
+        if (strlen(head) > 24)          /* a long head: the text starts below it */
+            fprintf(out, "  %s\n%26s", head, "");
+        else
+            fprintf(out, "  %-24s", head);
         print_wrapped(out, o->help, 26, 80);
     }
     if (cmd->notes) fputs(cmd->notes, out);
