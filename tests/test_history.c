@@ -1311,6 +1311,50 @@ static void test_source(void)
     }
 }
 
+/* ---------------------------------------------------------------------------------------
+ * (j) the kept quintic stencils: non-monotone queries alternating between two intervals (as
+ * an ERK step's stages do) are exact on a quintic, and after a pop and a push of different
+ * values at the same time the next query uses the new values, not the kept stencil */
+
+static void quintic_f(double t, double c, double *z, double *zd)
+{
+    /* f = t^5 - 2 t^3 + t, plus c (t-3)^2 (t-4)^2, which leaves t = 3 and 4 unchanged */
+    double u = t - 3.0, v = t - 4.0;
+    z[0] = ((t * t - 2.0) * t * t + 1.0) * t + c * u * u * v * v;
+    zd[0] = (5.0 * t * t - 6.0) * t * t + 1.0 + c * 2.0 * u * v * (u + v);
+}
+
+static void test_kept_stencils(void)
+{
+    bp_history *h;
+    if (bp_history_create(1, 100.0, NULL, NULL, &h))
+        return;
+    double z, zd;
+    for (int k = 0; k <= 5; ++k) {
+        quintic_f(k, 0.0, &z, &zd);
+        bp_history_push(h, k, &z, &zd);
+    }
+    const double q[] = {2.3, 3.7, 2.9, 3.1, 2.05, 3.95, 4.5, 2.5, 4.25};
+    double worst = 0.0;
+    for (int i = 0; i < 9; ++i) {
+        double ze, zde, zi, zdi;
+        quintic_f(q[i], 0.0, &ze, &zde);
+        bp_history_eval(h, q[i], &zi, &zdi);
+        worst = fmax(worst, fmax(fabs(zi - ze) / fabs(ze), fabs(zdi - zde) / fabs(zde)));
+    }
+    printf("  kept stencils: worst relative error %.2e over 9 alternating queries\n", worst);
+    CHECK("alternating queries on a quintic: exact to 1e-12", worst < 1e-12);
+    bp_history_pop(h);
+    quintic_f(5.0, 2.0, &z, &zd);             /* a different quintic through t = 3, 4 */
+    bp_history_push(h, 5.0, &z, &zd);
+    double ze, zde, zi, zdi;
+    quintic_f(4.5, 2.0, &ze, &zde);
+    bp_history_eval(h, 4.5, &zi, &zdi);
+    CHECK("after pop and push: the query uses the new entry (1e-12)",
+          fabs(zi - ze) < 1e-12 * fabs(ze) && fabs(zdi - zde) < 1e-12 * fabs(zde));
+    bp_history_free(h);
+}
+
 int main(void)
 {
     double t0 = now_s();
@@ -1324,6 +1368,7 @@ int main(void)
     test_bounded_memory();
     test_short_delay();
     test_source();
+    test_kept_stencils();
     double wall = now_s() - t0;
     /* information only: speed targets live in make bench, never in a timed unit test */
     printf("total %.2f s\n", wall);

@@ -52,7 +52,9 @@ int bp_history_create(int m, double max_delay_s, bp_history_init_fn init, void *
     h->left_after_s = INFINITY;
     h->stride = 2 + 2 * m;
     h->work = malloc(2 * (size_t)m * sizeof(double));
-    if (!h->work || bp_history_reserve(h, 64)) {
+    h->c5 = malloc(12 * ((size_t)m + 1) * sizeof(double));
+    h->c5_first[0] = h->c5_first[1] = -1;
+    if (!h->work || !h->c5 || bp_history_reserve(h, 64)) {
         bp_history_free(h);
         return BP_HISTORY_ENOMEM;
     }
@@ -67,6 +69,7 @@ void bp_history_free(bp_history *h)
         return;
     free(h->buf);
     free(h->work);
+    free(h->c5);
     free(h);
 }
 
@@ -87,6 +90,7 @@ int bp_history_reserve(bp_history *h, long n)
         return BP_HISTORY_ENOMEM;
     h->buf = b;
     h->n_grow++;
+    h->gen++;
     if (h->head + h->count > h->cap) {
         /* wrapped: move the oldest run [head, cap) to the end of the larger ring */
         long run = h->cap - h->head, nh = n - run;
@@ -115,6 +119,7 @@ int bp_history_push(bp_history *h, double t, const double *z, const double *zdot
     if (!h || !isfinite(t))
         return BP_HISTORY_EARG;
     h->n_push++;
+    h->gen++;
     /* re-initialisation at an earlier time: drop what lies after t */
     while (h->count > 0 && t_of(h, h->count - 1) > t) {
         h->count--;
@@ -154,6 +159,7 @@ int bp_history_pop(bp_history *h)
 {
     if (!h || h->count == 0)
         return BP_HISTORY_EARG;
+    h->gen++;
     h->count--;
     if (h->cursor >= h->count)
         h->cursor = h->count > 0 ? h->count - 1 : 0;
@@ -164,6 +170,7 @@ int bp_history_mark_break(bp_history *h)
 {
     if (!h || h->count == 0)
         return BP_HISTORY_EARG;
+    h->gen++;
     entry(h, h->count - 1)[1] = F_BREAK;
     return 0;
 }
@@ -220,24 +227,40 @@ static void hermite3(const bp_history *h, long a, long b, double q, double *z, d
     }
 }
 
-/* Quintic Hermite through entries a < b < c (values and slopes), Newton form on the doubled
- * nodes x0 x0 x1 x1 x2 x2, at q. */
-static void hermite5(const bp_history *h, long a, long b, long c, double q, double *z,
-                     double *zd)
+/* Quintic Hermite through entries a, a+1, a+2 (values and slopes), Newton form on the
+ * doubled nodes x0 x0 x1 x1 x2 x2, at q.  The divided differences of the last two stencils
+ * are kept (h->c5, valid while h->gen and the first entry are the same): the stages of one
+ * step query the same two intervals in turn (their times are not monotone), so most calls
+ * only evaluate the polynomial. */
+static void hermite5(bp_history *h, long a, double q, double *z, double *zd)
 {
-    const double *e[3] = {entry(h, a), entry(h, b), entry(h, c)};
-    int m = h->m;
-    double x[6] = {e[0][0], e[0][0], e[1][0], e[1][0], e[2][0], e[2][0]};
-    for (int i = 0; i < m; ++i) {
-        double d[6];
+    int m = h->m, c = h->c5_first[0] == a && h->c5_gen[0] == h->gen ? 0
+                    : h->c5_first[1] == a && h->c5_gen[1] == h->gen ? 1 : -1;
+    if (c < 0) {
+        c = h->c5_next;
+        h->c5_next = 1 - c;
+    }
+    double *x = h->c5 + (size_t)c * (6 + 6 * (size_t)m), *dd = x + 6;
+    if (h->c5_first[c] != a || h->c5_gen[c] != h->gen) {
+        const double *e[3] = {entry(h, a), entry(h, a + 1), entry(h, a + 2)};
         for (int j = 0; j < 6; ++j)
-            d[j] = e[j / 2][2 + i];
-        /* order 1: slopes on doubled nodes, secants between */
-        for (int j = 5; j >= 1; --j)
-            d[j] = (j % 2) ? e[j / 2][2 + m + i] : (d[j] - d[j - 1]) / (x[j] - x[j - 1]);
-        for (int k = 2; k <= 5; ++k)
-            for (int j = 5; j >= k; --j)
-                d[j] = (d[j] - d[j - 1]) / (x[j] - x[j - k]);
+            x[j] = e[j / 2][0];
+        for (int i = 0; i < m; ++i) {
+            double *d = dd + 6 * i;
+            for (int j = 0; j < 6; ++j)
+                d[j] = e[j / 2][2 + i];
+            /* order 1: slopes on doubled nodes, secants between */
+            for (int j = 5; j >= 1; --j)
+                d[j] = (j % 2) ? e[j / 2][2 + m + i] : (d[j] - d[j - 1]) / (x[j] - x[j - 1]);
+            for (int k = 2; k <= 5; ++k)
+                for (int j = 5; j >= k; --j)
+                    d[j] = (d[j] - d[j - 1]) / (x[j] - x[j - k]);
+        }
+        h->c5_first[c] = a;
+        h->c5_gen[c] = h->gen;
+    }
+    for (int i = 0; i < m; ++i) {
+        const double *d = dd + 6 * i;
         double p = d[5], dp = 0.0;
         for (int j = 4; j >= 0; --j) {
             dp = dp * (q - x[j]) + p;
@@ -258,17 +281,17 @@ static void hermite5(const bp_history *h, long a, long b, long c, double q, doub
  * is the one used later, and trimming keeps its node. */
 #define BP_STENCIL_RATIO 4.0
 
-static void interp(const bp_history *h, long k, double q, double *z, double *zd)
+static void interp(bp_history *h, long k, double q, double *z, double *zd)
 {
     long n = h->count;
     if (h->order == 5) {
         double tk = t_of(h, k), tk1 = t_of(h, k + 1), w = (tk1 - tk) / BP_STENCIL_RATIO;
         if (k >= 1 && !is_break(h, k) && tk - t_of(h, k - 1) >= w) {
-            hermite5(h, k - 1, k, k + 1, q, z, zd);
+            hermite5(h, k - 1, q, z, zd);
             return;
         }
         if (k + 2 < n && !is_break(h, k + 1) && t_of(h, k + 2) - tk1 >= w) {
-            hermite5(h, k, k + 1, k + 2, q, z, zd);
+            hermite5(h, k, q, z, zd);
             return;
         }
     }

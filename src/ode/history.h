@@ -58,6 +58,11 @@ typedef struct {
     double left_after_s;       /* a query exactly at a jump later than this time gets the
                                   left limit (bp_history_set_left_after; default +inf)   */
     double *work;              /* 2m scratch for NULL outputs                          */
+    long gen;                  /* bumped by every change of the entries (push, pop, ...) */
+    double *c5;                /* two quintics, of entries c5_first[c]..+2 at generation
+                                  c5_gen[c]: 6 nodes, then 6 divided differences per z */
+    long c5_first[2], c5_gen[2];
+    int c5_next;               /* the one to replace next                              */
     /* statistics */
     long n_push, n_trimmed, n_truncated, n_grow, peak_count, n_eval;
     long n_probe;              /* time comparisons by lookups (O(1) per monotone query) */
