@@ -628,6 +628,8 @@ static void cpl_destroy(bp_model *m)
         return;
     bp_flexmodes_free(C->modes);
     bp_model_free(C->lin);
+    bp_modalblock_free(&C->fb);
+    bp_modalblock_free(&C->ab);
     void *bufs[] = {C->nb, C->tip_over_N, C->Om, C->phiA, C->nbA, C->phiA_over_N, C->mnode,
                     C->Zs, C->noff, C->Wseg, C->segF, C->segK, C->segT, C->row_state,
                     C->col_state, C->dslot, C->cA, C->cAz, C->cwL, C->czt, C->cloc,
@@ -961,9 +963,11 @@ static int layout_and_statics(bp_model *m, cpl_impl *C)
             z += C->L0 * (1.0 + C->Wseg[s] / C->EA);
         C->Zs[i] = z;
     }
-    bp_modalblock_init(&C->fb, &m->layout, BP_BLK_FLEX, C->modes->omega_rad_s, C->nb, C->zeta);
-    if (C->na)
-        bp_modalblock_init(&C->ab, &m->layout, BP_BLK_AXIAL, C->Om, C->nbA, C->zeta_a);
+    if (bp_modalblock_init(&C->fb, &m->layout, BP_BLK_FLEX, C->modes->omega_rad_s, C->nb,
+                           C->zeta) ||
+        (C->na && bp_modalblock_init(&C->ab, &m->layout, BP_BLK_AXIAL, C->Om, C->nbA,
+                                     C->zeta_a)))
+        return -1;
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
     C->work = calloc((size_t)m->layout.n, sizeof(double));
     if (!m->y0 || !C->work)

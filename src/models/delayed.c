@@ -277,6 +277,9 @@ static void delayed_destroy(bp_model *m)
     bp_flexmodes_free(D->flex);
     bp_cablemodes_free(D->cable);
     bp_axialmodes_free(D->axial);
+    bp_modalblock_free(&D->fb);
+    bp_modalblock_free(&D->cb);
+    bp_modalblock_free(&D->ab);
     free(D->nb_flex); free(D->nb_cable); free(D->nb_axial);
     free(D->c_pos); free(D->tip_over_njj); free(D->dpsi_c0); free(D->dpsi_ab_tip);
     bp_model_free(D->lin);
@@ -365,15 +368,17 @@ static int blocks(bp_model *m, delayed_impl *D, const bp_case *c, delayed_sizes 
 {
     if (bp_layout_init(&m->layout, n.nf, n.nc, n.na, 0, 0))
         return -1;
-    bp_modalblock_init(&D->fb, &m->layout, BP_BLK_FLEX, D->flex->omega_rad_s, D->nb_flex,
-                       c->damping_ratio);
-    bp_modalblock_init(&D->cb, &m->layout, BP_BLK_CABLE, D->cable->omega_rad_s, D->nb_cable,
-                       c->cable_damping_ratio);
+    if (bp_modalblock_init(&D->fb, &m->layout, BP_BLK_FLEX, D->flex->omega_rad_s, D->nb_flex,
+                           c->damping_ratio) ||
+        bp_modalblock_init(&D->cb, &m->layout, BP_BLK_CABLE, D->cable->omega_rad_s,
+                           D->nb_cable, c->cable_damping_ratio))
+        return -1;
     m->block_omega_rad_s[BP_BLK_FLEX] = D->flex->omega_rad_s;
     m->block_omega_rad_s[BP_BLK_CABLE] = D->cable->omega_rad_s;
     if (n.na) {
-        bp_modalblock_init(&D->ab, &m->layout, BP_BLK_AXIAL, D->axial->omega_rad_s,
-                           D->nb_axial, c->axial_damping_ratio);
+        if (bp_modalblock_init(&D->ab, &m->layout, BP_BLK_AXIAL, D->axial->omega_rad_s,
+                               D->nb_axial, c->axial_damping_ratio))
+            return -1;
         m->block_omega_rad_s[BP_BLK_AXIAL] = D->axial->omega_rad_s;
     }
     return 0;

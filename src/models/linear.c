@@ -237,6 +237,7 @@ static void linear_destroy(bp_model *m)
     if (!L)
         return;
     bp_flexmodes_free(L->modes);
+    bp_modalblock_free(&L->flex);
     free(L->nb_over_njj);
     free(L->exact);
     free(L->cur);
@@ -306,9 +307,9 @@ static int linear_exact_forms(bp_model *m, linear_impl *L, const bp_case *c)
  * the base's breaking points; 0 or -1. */
 static int linear_finish(bp_model *m, linear_impl *L, const bp_case *c)
 {
-    bp_modalblock_init(&L->flex, &m->layout, BP_BLK_FLEX, L->modes->omega_rad_s,
-                       L->nb_over_njj, L->zeta);
-    if (bp_jacpattern_init(&m->pattern, m->layout.n) ||
+    if (bp_modalblock_init(&L->flex, &m->layout, BP_BLK_FLEX, L->modes->omega_rad_s,
+                           L->nb_over_njj, L->zeta) ||
+        bp_jacpattern_init(&m->pattern, m->layout.n) ||
         bp_modalblock_pattern(&L->flex, &m->pattern) || bp_jacpattern_finalize(&m->pattern))
         return -1;
     m->ode = (bp_ode){.n = m->layout.n, .rhs = linear_rhs, .jac = linear_jac,

@@ -110,6 +110,7 @@ static void swing_destroy(bp_model *m)
         return;
     bp_cablemodes_free(S->cable);
     bp_axialmodes_free(S->axial);
+    bp_modalblock_free(&S->blk);
     free(S->nb);
     free(S->dpsi_pivot);
     free(S->psi_tip);
@@ -128,10 +129,10 @@ static int finish(bp_model *m, swing_impl *S, const double *omega, double zeta)
     bp_block blk = m->name[0] == 'c' ? BP_BLK_CABLE : BP_BLK_AXIAL;
     bp_layout_init(&m->layout, 0, blk == BP_BLK_CABLE ? S->n : 0,
                    blk == BP_BLK_AXIAL ? S->n : 0, 0, 0);
-    bp_modalblock_init(&S->blk, &m->layout, blk, omega, S->nb, zeta);
     m->block_omega_rad_s[blk] = omega;
     m->y0 = calloc((size_t)m->layout.n, sizeof(double));
-    if (!m->y0 || bp_jacpattern_init(&m->pattern, m->layout.n) ||
+    if (bp_modalblock_init(&S->blk, &m->layout, blk, omega, S->nb, zeta) || !m->y0 ||
+        bp_jacpattern_init(&m->pattern, m->layout.n) ||
         bp_modalblock_pattern(&S->blk, &m->pattern) || bp_jacpattern_finalize(&m->pattern))
         return -1;
     m->ode = (bp_ode){.n = m->layout.n, .rhs = swing_rhs, .jac = swing_jac,

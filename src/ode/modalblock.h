@@ -16,24 +16,43 @@ typedef struct {
     const double *nb_over_njj;    /* n projections N~_j = N_bj/N_jj (owned by caller) */
     double zeta;                  /* modal damping ratio (relative to the static state) */
     int slot0;                    /* first Jacobian slot (3 per mode)                 */
+    double *coef;                 /* 3 per mode, from omega and zeta at init (owned):
+                                     -w^2, 2 zeta w, w^2 (the RHS's products, once)   */
 } bp_modalblock;
 
-/* Describe block `b` of layout L. */
-void bp_modalblock_init(bp_modalblock *mb, const bp_layout *L, bp_block b,
-                        const double *omega_rad_s, const double *nb_over_njj, double zeta);
+/* Describe block `b` of layout L (omega_rad_s and zeta fixed from here on; the N~ values
+ * may still change); once per block, freed by bp_modalblock_free.  Returns 0, or -1 (no
+ * memory). */
+int bp_modalblock_init(bp_modalblock *mb, const bp_layout *L, bp_block b,
+                       const double *omega_rad_s, const double *nb_over_njj, double zeta);
+/* Free what init allocated (a zeroed or freed block is fine). */
+void bp_modalblock_free(bp_modalblock *mb);
 /* ydot of the block's states for load s, s' (other forcing may be added by the caller).
- * Inline, with the block's fields in locals: it runs in every RHS evaluation, and the
- * stores through ydot would otherwise reload them (docs/bench.md, the erk floor). */
+ * Inline, with the block's fields in locals and the per-mode products of omega and zeta
+ * from init (the same values, rounded the same way): it runs in every RHS evaluation
+ * (docs/bench.md, the erk floor). */
 static inline void bp_modalblock_rhs(const bp_modalblock *mb, const double *y, double s,
                                      double s_dot, double *ydot)
 {
-    const double *yb = y + mb->off, *om = mb->omega_rad_s, *nb = mb->nb_over_njj;
-    double *yd = ydot + mb->off, zeta = mb->zeta;
+    const double *yb = y + mb->off, *cf = mb->coef, *nb = mb->nb_over_njj;
+    double *yd = ydot + mb->off;
     int n = mb->n;
+    if (mb->zeta == 0.0) {
+        /* undamped (the paper's cases): the damping products are +-0 and change no value
+         * (at most the sign of an exactly zero derivative; a non-finite v is still caught
+         * through the displacement row, yd = v) */
+        for (int j = 0; j < n; ++j) {
+            double mw2 = cf[3 * j], w2 = cf[3 * j + 2], q = yb[2 * j], v = yb[2 * j + 1];
+            yd[2 * j] = v;
+            yd[2 * j + 1] = mw2 * q + nb[j] * (w2 * s);
+        }
+        return;
+    }
     for (int j = 0; j < n; ++j) {
-        double w = om[j], cz = 2.0 * zeta * w, q = yb[2 * j], v = yb[2 * j + 1];
+        double mw2 = cf[3 * j], cz = cf[3 * j + 1], w2 = cf[3 * j + 2];
+        double q = yb[2 * j], v = yb[2 * j + 1];
         yd[2 * j] = v;
-        yd[2 * j + 1] = -w * w * q - cz * v + nb[j] * (w * w * s + cz * s_dot);
+        yd[2 * j + 1] = mw2 * q - cz * v + nb[j] * (w2 * s + cz * s_dot);
     }
 }
 /* Declare the block's 2x2 Jacobian entries (3 per mode) in p; returns 0 or -1. */
