@@ -182,8 +182,10 @@ static void eval_rigid(const cpl_impl *C, int mo, const double *y, double *ydot,
 
 /* The spring or distributed cable: the N segments' forces (and, with want_K, their
  * stiffness) into C's scratch, the node rows of ydot (12), the pivot forces (13) and the
- * mass's position and angle into e, from e->A, e->Az and the pivot already in e. */
-static void eval_chain(cpl_impl *C, const double *y, double *ydot, int want_K, cpl_eval *e)
+ * mass's position (and, with want_angle, its chord angle and rate: outputs only, an atan2
+ * the RHS does not need) into e, from e->A, e->Az and the pivot already in e. */
+static void eval_chain(cpl_impl *C, const double *y, double *ydot, int want_K, int want_angle,
+                       cpl_eval *e)
 {
     const double g = C->g;
     double px = e->wL, pz = e->zt;
@@ -216,6 +218,8 @@ static void eval_chain(cpl_impl *C, const double *y, double *ydot, int want_K, c
     e->Z = C->Zs[C->N - 1] + y[oN + 1];
     e->Xd = y[oN + 2];
     e->Zd = y[oN + 3];
+    if (!want_angle)
+        return;
     double rx = e->X - e->wL, rz = e->Z - e->zt;
     double rxd = e->Xd - e->wLd, rzd = e->Zd - e->ztd, r2 = rx * rx + rz * rz;
     e->theta = atan2(rx, rz);
@@ -224,9 +228,11 @@ static void eval_chain(cpl_impl *C, const double *y, double *ydot, int want_K, c
 
 /* The whole right-hand side at (t, y) into ydot, and everything the Jacobian and the
  * outputs share into e (zeroed first): the base, the beam and bar modes without the cable
- * loads, the pivot, the cable (rigid or chain), then the tip loads Gx, Gz on the modes. */
+ * loads, the pivot, the cable (rigid or chain), then the tip loads Gx, Gz on the modes.
+ * want_K: the chain's segment stiffnesses (the Jacobian); want_angle: the chain's chord
+ * angle and rate, e->theta and e->theta_d (the outputs; the rigid cable always has them). */
 static void evaluate(bp_model *m, double t, const double *y, double *ydot, int want_K,
-                     cpl_eval *e)
+                     int want_angle, cpl_eval *e)
 {
     cpl_impl *C = m->impl;
     memset(e, 0, sizeof *e);
@@ -245,7 +251,7 @@ static void evaluate(bp_model *m, double t, const double *y, double *ydot, int w
     if (C->cable == BP_CABLE_RIGID)
         eval_rigid(C, m->layout.off[BP_BLK_MASS], y, ydot, e);
     else
-        eval_chain(C, y, ydot, want_K, e);
+        eval_chain(C, y, ydot, want_K, want_angle, e);
     for (int j = 0; j < C->n; ++j)
         ydot[C->fb.off + 2 * j + 1] += C->tip_over_N[j] * e->Gx;           /* (3) */
     for (int k = 0; k < C->na; ++k)
@@ -255,7 +261,7 @@ static void evaluate(bp_model *m, double t, const double *y, double *ydot, int w
 static int cpl_rhs(double t, const double *y, double *ydot, void *user)
 {
     cpl_eval e;
-    evaluate(user, t, y, ydot, 0, &e);
+    evaluate(user, t, y, ydot, 0, 0, &e);
     return isfinite(e.Gx) && isfinite(e.Gz) ? 0 : 1;
 }
 
@@ -276,7 +282,7 @@ static int cpl_jac(double t, const double *y, double *slot, void *user)
     for (int s = 0; s < m->pattern.nslots; ++s)
         slot[s] = 0.0;
     cpl_eval e;
-    evaluate(m, t, y, C->work, 1, &e);
+    evaluate(m, t, y, C->work, 1, 0, &e);
     bp_modalblock_jac(&C->fb, slot);
     if (C->na)
         bp_modalblock_jac(&C->ab, slot);
@@ -421,7 +427,7 @@ int bp_coupled_mass_state(bp_model *m, double t, const double *y, double *X_m, d
         return -1;
     cpl_impl *C = m->impl;
     cpl_eval e;
-    evaluate(m, t, y, C->work, 0, &e);
+    evaluate(m, t, y, C->work, 0, 1, &e);
     if (X_m) *X_m = e.X;
     if (Z_m) *Z_m = e.Z;
     if (Xd_m_s) *Xd_m_s = e.Xd;
@@ -514,7 +520,7 @@ static int cpl_output(bp_model *m, double t, const double *y, double *row)
 {
     cpl_impl *C = m->impl;
     cpl_eval e;
-    evaluate(m, t, y, C->work, 0, &e);
+    evaluate(m, t, y, C->work, 0, 1, &e);
     const double mp = C->mp, g = C->g, lc = C->lc;
     double Q = -e.Gx + 0.0;                          /* (16); + 0.0: no "-0" in the CSV */
     row[0] = t;
@@ -559,7 +565,7 @@ static int cpl_shape(bp_model *m, double t, const double *y, int nx, const doubl
 {
     cpl_impl *C = m->impl;
     cpl_eval e;
-    evaluate(m, t, y, C->work, 0, &e);
+    evaluate(m, t, y, C->work, 0, 1, &e);
     for (int i = 0; i < nx; ++i)
         w_m[i] = e.f;
     for (int j = 0; j < C->n; ++j) {
@@ -1005,7 +1011,7 @@ static int initial_state(bp_model *m, cpl_impl *C, const bp_case *c, double *dX0
     if (c->initial_angle_rad == 0.0 && c->initial_rate_rad_s == 0.0)
         return 0;
     cpl_eval e0, e1;
-    evaluate(m, 0.0, m->y0, C->work, 0, &e0);
+    evaluate(m, 0.0, m->y0, C->work, 0, 1, &e0);
     if (bp_coupled_set_swing(m, c->initial_angle_rad, c->initial_rate_rad_s)) {
         snprintf(err, errlen, "model.initial_angle_rad = %g, model.initial_rate_rad_s = "
                  "%g: the %s cable has no quasi-static stretched state there (its "
@@ -1014,7 +1020,7 @@ static int initial_state(bp_model *m, cpl_impl *C, const bp_case *c, double *dX0
                  C->cable == BP_CABLE_SPRING ? "spring" : "distributed");
         return BP_ERR_INPUT;
     }
-    evaluate(m, 0.0, m->y0, C->work, 0, &e1);
+    evaluate(m, 0.0, m->y0, C->work, 0, 1, &e1);
     *dX0 = e1.X - e0.X;
     *dXd0 = e1.Xd - e0.Xd;
     return 0;
