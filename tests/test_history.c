@@ -586,6 +586,7 @@ typedef struct {
     bp_dde_stats st;
     double wall_s;
     int rc;
+    char err[512];             /* the failure's message, "" when the run succeeded */
 } dde_run;
 
 typedef struct {
@@ -629,6 +630,7 @@ static dde_run run_problem(dde_ctx *c, bp_history_init_fn init, const run_opts *
     r.wall_s = now_s() - t0;
     if (r.rc)
         printf("     run failed%s: %s\n", ro->no_reinit ? " (as expected here)" : "", err);
+    snprintf(r.err, sizeof r.err, "%s", err);
     bp_jacpattern_free(&pat);
     return r;
 }
@@ -787,6 +789,10 @@ static void test_unit_delay(void)
                "(%.1f rtol), %ld steps\n", r.rc, e, e / ro.rtol, r.st.steps);
         CHECK("without the re-inits: fails or misses 20 rtol (the driver's default re-inits)",
               r.rc != 0 || e > C * ro.rtol);
+        /* a BDF failure names the flag, the time and what to change, never BDF itself */
+        CHECK("a BDF failure's hint does not suggest solver.method = bdf",
+              !r.rc || (strstr(r.err, "CVODE failed with CV_") && strstr(r.err, " at t = ") &&
+                        strstr(r.err, "hint: ") && !strstr(r.err, "solver.method = bdf")));
         bp_history_free(c.h);
     }
 }

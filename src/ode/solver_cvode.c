@@ -309,7 +309,9 @@ static int cv_set_stop(void *impl, double tstop)
     return CVodeSetStopTime(s->cvode, tstop);
 }
 
-static const char *failure_hint(int flag)
+/* What to change after a failure with flag (adams: the Adams method, else BDF: BDF is
+ * only suggested to Adams runs). */
+static const char *failure_hint(int flag, int adams)
 {
     switch (flag) {
     case CV_TOO_MUCH_WORK:
@@ -320,8 +322,10 @@ static const char *failure_hint(int flag)
                "or solver.atol";
     case CV_ERR_FAILURE:
     case CV_CONV_FAILURE:
-        return "the solution may be unbounded or the step size collapsed: check the case "
-               "parameters, try solver.method = bdf, or loosen solver.rtol";
+        return adams ? "the solution may be unbounded or the step size collapsed: check the "
+                       "case parameters, try solver.method = bdf, or loosen solver.rtol"
+                     : "the solution may be unbounded or the step size collapsed: check the "
+                       "case parameters, loosen solver.rtol or raise solver.atol";
     case CV_RHSFUNC_FAIL:
     case CV_UNREC_RHSFUNC_ERR:
     case CV_FIRST_RHSFUNC_ERR:
@@ -364,7 +368,7 @@ static int cv_advance(void *impl, double tout, int one_step, double *t_reached, 
                 snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s): "
                          "the model's right-hand side gave a non-finite value at t = %.9g s; "
                          "hint: %s", name, tcur, tout, s->nonfinite_t0_s,
-                         failure_hint(CV_RHSFUNC_FAIL));
+                         failure_hint(CV_RHSFUNC_FAIL, s->adams));
             else if (flag == CV_TOO_MUCH_WORK && held_at_step_limit(s, tcur, tout))
                 /* the key that caused it is the step limit, not the step count */
                 snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s): "
@@ -374,7 +378,7 @@ static int cv_advance(void *impl, double tout, int one_step, double *t_reached, 
                          tout, s->max_step_s, tout - tcur, s->max_steps);
             else
                 snprintf(err, errlen, "CVODE failed with %s at t = %.9g s (aiming for %.9g s); "
-                         "hint: %s", name, tcur, tout, failure_hint(flag));
+                         "hint: %s", name, tcur, tout, failure_hint(flag, s->adams));
         }
         return flag;
     }
