@@ -14,7 +14,7 @@
 #                                                out/bench/motion.md, also run last in full)
 # Environment: BUILD (default build), CC (gcc), BENCH_OUT (out/bench), the BENCH_* knobs
 # of scripts/peer/bench.py (BENCH_FIG8_T_END, BENCH_SWEEP_POINTS, BENCH_SWEEP_CVODE_POINTS,
-# BENCH_SCIPY_RUN_MAX_S) and of scripts/bench_throughput.py (BENCH_SWEEP_POINTS,
+# BENCH_SCIPY_RUN_MAX_S, BENCH_FLOOR_CPU) and of scripts/bench_throughput.py (BENCH_SWEEP_POINTS,
 # BENCH_SWEEP_CVODE_POINTS, BENCH_SWEEP_CVODE_REPS, BENCH_CROSSOVER_REAL).
 set -eu
 ONLY=

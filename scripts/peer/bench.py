@@ -25,7 +25,8 @@ Sections:
         --out out/bench [--reps 3] [--quick]
 Environment: BENCH_REPS, BENCH_FIG8_T_END (window of the SciPy Fig. 8 comparisons, s;
 default 5), BENCH_SCIPY_RUN_MAX_S (give up a SciPy method whose single run exceeds
-this, default 40)."""
+this, default 40), BENCH_FLOOR_CPU (the CPU section 2 pins bpsim and the floors to;
+default the lowest allowed)."""
 import argparse
 import csv
 import json
@@ -88,7 +89,15 @@ class Runner:
     def __init__(self, bpsim, floors, out):
         self.bpsim, self.floors, self.out = bpsim, floors, out
         self.runs = os.path.join(out, "runs")
+        self.cpu = None          # set: every child runs on this one CPU (section 2)
         os.makedirs(self.runs, exist_ok=True)
+
+    def _pin(self):
+        """preexec_fn of the children: None, or pin the child to self.cpu."""
+        if self.cpu is None:
+            return None
+        cpu = self.cpu
+        return lambda: os.sched_setaffinity(0, {cpu})
 
     def bpsim_run(self, case, sets, name):
         d = os.path.join(self.runs, name)
@@ -97,7 +106,7 @@ class Runner:
             cmd += ["--set", s]
         cmd += ["-o", d]
         t0, c0 = time.perf_counter(), child_cpu()
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        p = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=self._pin())
         wall, cpu = time.perf_counter() - t0, child_cpu() - c0
         if p.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
@@ -119,7 +128,7 @@ class Runner:
     def floor(self, prog, args):
         cmd = [os.path.join(self.floors, prog)] + [str(a) for a in args]
         c0 = child_cpu()
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        p = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=self._pin())
         cpu = child_cpu() - c0
         if p.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
@@ -164,10 +173,21 @@ def sec_exact(R, reps):
 
 # -- 2. floors --------------------------------------------------------------------------------
 
+def floor_cpu():
+    """The CPU section 2 pins bpsim and its floors to (BENCH_FLOOR_CPU, default the lowest
+    one allowed): on the shared 2-core machine one core ran 1.4x slower than the other at
+    times (docs/bench.md), and a best-of-N pair whose two sides landed on different cores
+    measured the cores, not the programs."""
+    allowed = sorted(os.sched_getaffinity(0))
+    want = os.environ.get("BENCH_FLOOR_CPU")
+    return int(want) if want not in (None, "") else allowed[0]
+
+
 def sec_floor(R, reps, have_coupled):
     out = []
     reps = max(reps, 7)
-    log("2: bpsim vs the minimal CVODE drivers (floor)")
+    R.cpu = floor_cpu()
+    log(f"2: bpsim vs the minimal CVODE drivers (floor), both on CPU {R.cpu}")
     jobs = [("linear Fig. 4 (paper.ini), BDF+KLU", "cases/paper.ini",
              ["output.snapshots_s=", "solver.linear_solver=klu"], "floor_modal",
              ["linear", "--ls", "klu"], ("wL_m", "wL_m")),
@@ -215,6 +235,7 @@ def sec_floor(R, reps, have_coupled):
         log(f"   {name}: bpsim {fmt_t(b['wall_time_s'])} ({b['solver']['steps']} steps), "
             f"floor {fmt_t(f['wall_time_s'])} ({f['steps']} steps): "
             f"{b['wall_time_s'] / f['wall_time_s']:.2f}x")
+    R.cpu = None
     return out
 
 
@@ -633,7 +654,9 @@ def report(args, info, s1, s2, s3, s4, s4b, s5, s6, have_coupled, have_sweep, t_
         w(f"| {r['name']} | {fmt_t(r['bpsim']['wall_time_s'])} | {r['bpsim']['solver']['steps']} | "
           f"{fmt_t(r['floor']['wall_time_s'])} | {r['floor']['steps']} | **{r['ratio']:.2f}x** | "
           f"{r['cpu_ratio']:.2f}x | {fmt_e(r['agree'])} |")
-    w(f"\nBest of {s2[0]['reps'] if s2 else 0} interleaved runs.  The CPU column (user + sys of "
+    w(f"\nBest of {s2[0]['reps'] if s2 else 0} interleaved runs, bpsim and the floors pinned to "
+      "one CPU (BENCH_FLOOR_CPU; the two cores of the shared machine ran at different speeds "
+      "at times).  The CPU column (user + sys of "
       "the whole process, best run) is the cross-check that does not depend on other "
       "processes; it also counts bpsim's case parsing, mode computation and CSV/JSON output "
       "and the floor's mode computation.\n")
