@@ -122,6 +122,9 @@ mv="--set base.motion=move --set base.move_distance_m=1 --set base.move_max_spee
 refused "$mv --set base.move_start_s=6 --set solver.t_end_s=5" \
   "^bpsim run: --set: base.move_start_s = 6: the move starts after the run ends at solver.t_end_s = 5 s (allowed: \[0, 5) s)" \
   "a move starting after the run ends refused"
+refused "$mv --set base.move_distance_m=1e4 --set base.move_max_speed_m_s=1e-300" \
+  "the move's profile is not finite.*it would last about |D|/V + V/A = 1e+304 s; allowed: at most 1e7 s, raise base.move_max_speed_m_s" \
+  "a move too slow to end names its duration and the bound"
 refused "$mv --set base.move_distance_m=0" "^bpsim run: --set: base.move_distance_m = 0: a move needs a distance" \
   "a zero move distance given by --set names --set"
 # a record or a move outlasting the run: one warning on stderr and in summary.json

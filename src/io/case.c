@@ -979,8 +979,12 @@ static int validate_move(parse_ctx *p)
     if (!finite) {
         set_err(p->err, p->file, line_of(p, "base", "motion"), "base.motion", "move",
                 "the move's profile is not finite for these limits (distance %g m, speed "
-                "%g m/s, acceleration %g m/s^2, jerk %g m/s^3)", c->move_distance_m,
-                c->move_max_speed_m_s, c->move_max_accel_m_s2, c->move_max_jerk_m_s3);
+                "%g m/s, acceleration %g m/s^2, jerk %g m/s^3: it would last about "
+                "|D|/V + V/A = %.6g s; allowed: at most 1e7 s, raise "
+                "base.move_max_speed_m_s)", c->move_distance_m, c->move_max_speed_m_s,
+                c->move_max_accel_m_s2, c->move_max_jerk_m_s3,
+                fabs(c->move_distance_m) / c->move_max_speed_m_s +
+                c->move_max_speed_m_s / c->move_max_accel_m_s2);
         return BP_ERR_INPUT;
     }
     if (c->move_start_s >= c->t_end_s) {   /* a run of the support at rest */
