@@ -25,7 +25,7 @@ echo "2. solver.erk_order"
 "$BPSIM" run "$case" --set solver.method=erk --set solver.erk_order=5 -o "$tmp/o5" \
   >/dev/null 2>"$tmp/o5.err"
 rc=$?
-[ $rc = 2 ] && grep -q 'solver.erk_order = 5' "$tmp/o5.err" && grep -q '4, 6 or 8' "$tmp/o5.err"
+[ $rc = 2 ] && grep -q 'solver.erk_order = 5' "$tmp/o5.err" && grep -q 'allowed: 4 | 6 | 8' "$tmp/o5.err" && "$BPSIM" keys | grep -A1 ' erk_order ' | grep -q 'allowed 4 | 6 | 8$'
 check $? "erk_order = 5 refused (exit 2) naming key, value and the allowed orders"
 for o in 4 6 8; do
   "$BPSIM" run "$case" --set solver.method=erk --set solver.erk_order=$o --set solver.t_end_s=1 \

@@ -42,7 +42,8 @@ typedef struct {
     double lo, hi;        /* allowed range                                        */
     int lo_open, hi_open; /* 1: bound excluded                                    */
     int allow_inf;        /* "inf" accepted (means "never" / "no limit")          */
-    const char *const *names; /* K_ENUM: value names, in enum order, NULL-ended    */
+    const char *const *names; /* K_ENUM: value names, in enum order, NULL-ended;   */
+                              /* K_INT: the only values allowed, NULL-ended      */
     const char *unit, *help;
 } key_def;
 
@@ -50,6 +51,7 @@ static const char *const model_names[] = {"linear", "cable", "axial", "delayed",
                                           NULL};
 static const char *const method_names[] = {"bdf", "adams", "exact", "erk", "auto", NULL};
 static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
+static const char *const erk_order_values[] = {"4", "6", "8", NULL};
 static const char *const errnorm_names[] = {"component", "response", NULL};
 static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
@@ -190,7 +192,7 @@ static const key_def keys[] = {
      "bdf | adams | exact (closed form, linear model only) | erk (explicit Runge-Kutta, "
      "ARKODE ERKStep: the non-stiff runs) | auto (erk or bdf per run from the estimated "
      "step counts, docs/solvers.md)"},
-    {"solver", "erk_order", K_INT, F(erk_order), 0, RANGE(4, 8), NULL, "-",
+    {"solver", "erk_order", K_INT, F(erk_order), 0, RANGE(4, 8), erk_order_values, "-",
      "order of the erk method's Runge-Kutta pair: 8 (Fehlberg 13-7-8), 6 (Verner 8-5-6) "
      "or 4 (Zonneveld 5-3-4)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
@@ -315,7 +317,7 @@ static void range_text(const key_def *k, char *buf, size_t len)
         snprintf(buf, len, "true | false");
     } else if (k->type == K_STRING) {
         snprintf(buf, len, "a file name");
-    } else if (k->type == K_ENUM) {
+    } else if (k->type == K_ENUM || (k->type == K_INT && k->names)) {
         size_t o = 0;
         buf[0] = 0;
         for (int i = 0; k->names[i] && o < len; ++i)
@@ -455,6 +457,14 @@ static int assign_list(const assign_ctx *a, const key_def *k, const char *value,
     return rc;
 }
 
+/* 1 when v is one of the integers written in values (NULL-ended), else 0. */
+static int listed_value(const char *const *values, int v)
+{
+    for (int i = 0; values[i]; ++i)
+        if (atoi(values[i]) == v) return 1;
+    return 0;
+}
+
 /* K_DOUBLE, K_INT, K_LONG: a number in k's range (an integer for K_INT / K_LONG) into
  * the double, int or long at field.  Returns 0, or 2 with err filled. */
 static int assign_number(const assign_ctx *a, const key_def *k, const char *value, char *field)
@@ -474,6 +484,11 @@ static int assign_number(const assign_ctx *a, const key_def *k, const char *valu
     if (k->type == K_INT || k->type == K_LONG) {
         if (v != floor(v)) {
             set_err(a->err, a->file, a->line, a->full, value, "not an integer (allowed: %s)",
+                    a->range);
+            return BP_ERR_INPUT;
+        }
+        if (k->type == K_INT && k->names && !listed_value(k->names, (int)v)) {
+            set_err(a->err, a->file, a->line, a->full, value, "not an allowed value (allowed: %s)",
                     a->range);
             return BP_ERR_INPUT;
         }
