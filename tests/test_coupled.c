@@ -79,14 +79,6 @@ static int run(bp_case *c, bp_model *m, bp_run_result *r)
     return rc;
 }
 
-static int col_of(const bp_table *t, const char *name)
-{
-    for (int k = 0; k < t->ncols; ++k)
-        if (!strcmp(t->names[k], name))
-            return k;
-    return -1;
-}
-
 /* max |a - b| over the rows of column col of two tables, and max |b| */
 static double max_diff(const bp_table *a, int ca, const bp_table *b, int cb, double *scale)
 {
@@ -946,7 +938,7 @@ static void test_performance(void)
         bp_model_free(m);
         return;
     }
-    int cphi = col_of(&r.history, "phi_rad");
+    int cphi = bp_table_col(&r.history, "phi_rad");
     double phi, t;
     bp_run_peak(&r.history, cphi, &phi, &t);
     printf("  Fig. 8 (a_b 0.1 m, spring, 10 modes, 20 s, rtol 1e-8): %.3f s, %ld steps, "

@@ -180,18 +180,10 @@ static int run_modes(int modes, bp_run_result *r)
     return rc;
 }
 
-static int col_of(const bp_table *t, const char *name)
-{
-    for (int k = 0; k < t->ncols; ++k)
-        if (!strcmp(t->names[k], name))
-            return k;
-    return -1;
-}
-
 /* max over t > ts of |a - ref| / max |ref| in column name */
 static double err_after(const bp_table *a, const bp_table *ref, const char *name, double ts)
 {
-    int k = col_of(ref, name);
+    int k = bp_table_col(ref, name);
     double e = 0.0, s = 0.0;
     for (long i = 0; i < ref->nrows && i < a->nrows; ++i) {
         double t = bp_table_at(ref, i, 0), v = bp_table_at(ref, i, k);

@@ -253,18 +253,10 @@ static int run_case(bp_case *c, bp_run_result *r)
     return rc ? -1 : 0;
 }
 
-static int col(const bp_table *t, const char *name)
-{
-    for (int k = 0; k < t->ncols; ++k)
-        if (!strcmp(t->names[k], name))
-            return k;
-    return -1;
-}
-
 /* max |a - b| over the rows of a column, relative to max |b|. */
 static double rel_diff(const bp_table *a, const bp_table *b, const char *name)
 {
-    int ca = col(a, name), cb = col(b, name);
+    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
     double e = 0.0, s = 0.0;
     if (ca < 0 || cb < 0 || a->nrows != b->nrows)
         return INFINITY;

@@ -51,18 +51,10 @@ static int run_case(const bp_case *c, bp_run_result *r, int every_sample, long *
     return rc ? -1 : 0;
 }
 
-static int col(const bp_table *t, const char *name)
-{
-    for (int k = 0; k < t->ncols; ++k)
-        if (!strcmp(t->names[k], name))
-            return k;
-    return -1;
-}
-
 /* max |a - b| of a column over the common rows, and max |b|. */
 static double max_diff(const bp_table *a, const bp_table *b, const char *name, double *scale)
 {
-    int ca = col(a, name), cb = col(b, name);
+    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
     double e = 0.0, s = 0.0;
     if (ca < 0 || cb < 0 || a->nrows != b->nrows)
         return INFINITY;
@@ -281,7 +273,7 @@ static void test_residual_swing(void)
             double R = 4 * A / (w * w) * fabs(sin(w * V / (2 * A)) * sin(w * D / (2 * V))) *
                        fabs(sinc);
             double t_end_move = 1.0 + D / V + V / A + (J > 0 ? A / J : 0.0), pk = 0.0;
-            int cb = col(&r.history, "base_m"), cy = col(&r.history, "yp_m");
+            int cb = bp_table_col(&r.history, "base_m"), cy = bp_table_col(&r.history, "yp_m");
             for (long i = 0; i < r.history.nrows; ++i)
                 if (bp_table_at(&r.history, i, 0) >= t_end_move)
                     pk = fmax(pk, fabs(bp_table_at(&r.history, i, cy) -
@@ -292,7 +284,7 @@ static void test_residual_swing(void)
              * (w_1 = 1.8751^2 sqrt(EI / (m lb^4)), tip participation ~1.57), so the
              * tip stays within 10 A / w_1^2 of D (1.5e-6 m here) */
             long last = r.history.nrows - 1;
-            int cw = col(&r.history, "wL_m");
+            int cw = bp_table_col(&r.history, "wL_m");
             double w1 = 1.8751 * 1.8751 * sqrt(c.EI_Nm2 / (c.mass_per_length_kg_m *
                                                              pow(c.length_m, 4)));
             CHECK_ABS("rigid move: the base ends displaced by D",

@@ -54,10 +54,7 @@ const char *bpsim_table_unit(const bpsim_table *t, int col)
 
 int bpsim_table_find(const bpsim_table *t, const char *name)
 {
-    for (int j = 0; t && name && j < t->t->ncols; ++j)
-        if (!strcmp(t->t->names[j], name))
-            return j;
-    return -1;
+    return t ? bp_table_col(t->t, name) : -1;
 }
 
 bpsim_status bpsim_table_column(const bpsim_table *t, int col, double *out)

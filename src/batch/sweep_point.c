@@ -247,23 +247,16 @@ static void case_error_text(const bp_case_error *e, char *out, size_t len)
         snprintf(out, len, "%s", e->message);
 }
 
-static int find_col(const bp_table *t, const char *name)
-{
-    for (int c = 0; c < t->ncols; ++c)
-        if (!strcmp(t->names[c], name)) return c;
-    return -1;
-}
-
 /* The reductions of a successful run into v. */
 static int reduce_history(const bp_model *m, const bp_run_result *r, double *v)
 {
     const bp_table *h = &r->history;
     for (int q = 0; q < 5; ++q) {
-        int col = find_col(h, peak_source[q]);
+        int col = bp_table_col(h, peak_source[q]);
         if (col > 0 && h->nrows > 0)
             bp_run_peak(h, col, &v[R_PEAKS + 2 * q], &v[R_PEAKS + 2 * q + 1]);
     }
-    int col = find_col(h, "wL_m");
+    int col = bp_table_col(h, "wL_m");
     if (col > 0 && m->flex && m->flex->n > 0 && h->nrows > 2) {
         double *t = malloc((size_t)h->nrows * sizeof(double));
         double *w = malloc((size_t)h->nrows * sizeof(double));

@@ -36,14 +36,6 @@ static const struct { const char *col, *label, *unit; } quantities[] = {
     {"dwL_m", "dwL", "m"}};
 #define N_Q (sizeof quantities / sizeof quantities[0])
 
-static int col_index(const bp_table *t, const char *name)
-{
-    for (int c = 0; c < t->ncols; ++c)
-        if (!strcmp(t->names[c], name))
-            return c;
-    return -1;
-}
-
 /* Split a comma-separated list into items (each shorter than 32 characters, none
  * empty); returns the count, or -1 (an empty list or item, a long item, more than max). */
 static int split_items(const char *s, char items[][32], int max)
@@ -237,13 +229,13 @@ static void write_variant_rows(FILE *txt, const variant *x, const variant *ref)
         return;
     }
     for (size_t q = 0; q < N_Q; ++q) {
-        int ci = col_index(&x->r.history, quantities[q].col);
+        int ci = bp_table_col(&x->r.history, quantities[q].col);
         if (ci < 0)
             continue;
         double pk, tp;
         bp_run_peak(&x->r.history, ci, &pk, &tp);
         double rms = NAN, mx = NAN;
-        int cr = ref->ok ? col_index(&ref->r.history, quantities[q].col) : -1;
+        int cr = ref->ok ? bp_table_col(&ref->r.history, quantities[q].col) : -1;
         if (cr >= 0 && ref->r.history.nrows == x->r.history.nrows)
             diff_vs_ref(x, ci, ref, cr, &rms, &mx);
         const bp_solver_stats *st = &x->r.stats;

@@ -178,13 +178,6 @@ static void run_free(conv_run *run)
     run->have = 0;
 }
 
-static int find_col(const bp_table *t, const char *name)
-{
-    for (int c = 0; c < t->ncols; ++c)
-        if (!strcmp(t->names[c], name)) return c;
-    return -1;
-}
-
 /* The rows of the study, kept as text for the CSV and the table. */
 typedef struct {
     char study[8], method[32], solver[32], output[64], status[1100];
@@ -224,7 +217,7 @@ static int add_rows(conv_rows *R, const char *study, const conv_run *run, int mo
         w->jac = run->r.stats.jac_evals;
         snprintf(w->status, sizeof w->status, "%s", run->err);
         if (run->rc) continue;
-        int ca = find_col(&run->r.history, outs[q]), cr = find_col(&ref->r.history, outs[q]);
+        int ca = bp_table_col(&run->r.history, outs[q]), cr = bp_table_col(&ref->r.history, outs[q]);
         bp_converge_err e;
         if (ca < 0 || cr < 0 || bp_converge_error(&run->r.history, ca, &ref->r.history, cr, &e)) {
             snprintf(w->status, sizeof w->status, "internal: output grid differs from the "
@@ -523,7 +516,7 @@ static int pick_outputs(const conv_args *a, const bp_case *c, const conv_run *re
     if (a->outputs) {
         P->n_out = split_list(a->outputs, P->outs, MAX_OUTPUTS);
         for (int q = 0; q < P->n_out; ++q)
-            if (find_col(&ref->r.history, P->outs[q]) <= 0) {
+            if (bp_table_col(&ref->r.history, P->outs[q]) <= 0) {
                 fprintf(stderr, "bpsim converge: --outputs: the %s model has no history column "
                         "%s (see README, Outputs)\n", bp_model_name(c->type), P->outs[q]);
                 return CLI_EXIT_BADINPUT;
@@ -531,7 +524,7 @@ static int pick_outputs(const conv_args *a, const bp_case *c, const conv_run *re
     } else {
         static const char *const pref[] = {"wL_m", "phi_rad", "Q_N", "dTc_pivot_N", "Tb_tip_N"};
         for (size_t q = 0; q < sizeof pref / sizeof pref[0]; ++q)
-            if (find_col(&ref->r.history, pref[q]) > 0)
+            if (bp_table_col(&ref->r.history, pref[q]) > 0)
                 snprintf(P->outs[P->n_out++], sizeof P->outs[0], "%s", pref[q]);
     }
     if (P->n_out < 1) {

@@ -52,6 +52,14 @@ void bp_table_free(bp_table *t)
     memset(t, 0, sizeof *t);
 }
 
+int bp_table_col(const bp_table *t, const char *name)
+{
+    for (int c = 0; t && name && c < t->ncols; ++c)
+        if (!strcmp(t->names[c], name))
+            return c;
+    return -1;
+}
+
 int bp_mkdir_p(const char *dir, char *err, size_t errlen)
 {
     return bp_fs_mkdir_p(dir, err, errlen);

@@ -19,6 +19,8 @@ typedef struct {
 int bp_table_init(bp_table *t, int ncols, const char *const *names);
 int bp_table_add_row(bp_table *t, const double *row);
 void bp_table_free(bp_table *t);
+/* The index of the column called name, or -1 when t has none. */
+int bp_table_col(const bp_table *t, const char *name);
 static inline double bp_table_at(const bp_table *t, long r, int c) { return t->data[r * t->ncols + c]; }
 
 /* mkdir -p (safefs.h: any length, the real errno in err); returns 0 or -1 with err. */

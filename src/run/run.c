@@ -522,19 +522,11 @@ static void peaks_json(cJSON *obj, const bp_table *h, double t_from)
     }
 }
 
-static int col_of(const bp_table *h, const char *name)
-{
-    for (int c = 0; c < h->ncols; ++c)
-        if (!strcmp(h->names[c], name))
-            return c;
-    return -1;
-}
-
 /* After a move: the peaks, at t >= t_from, of the motion relative to the base (the base
  * has stopped displaced): the mass yp - f, the cable angle (yp - wL)/lc, the tip wL - f. */
 static void residual_json(cJSON *o, const bp_table *h, double t_from, double lc_m)
 {
-    int cb = col_of(h, "base_m"), cw = col_of(h, "wL_m"), cy = col_of(h, "yp_m");
+    int cb = bp_table_col(h, "base_m"), cw = bp_table_col(h, "wL_m"), cy = bp_table_col(h, "yp_m");
     double pk[3] = {0, 0, 0}, at[3] = {NAN, NAN, NAN};
     for (long i = 0; i < h->nrows && cb > 0 && cw > 0 && cy > 0; ++i) {
         double t = bp_table_at(h, i, 0), f = bp_table_at(h, i, cb);

@@ -43,18 +43,10 @@ static int load(const char *path, int sine, int exact, int response, bp_case *c)
     return 0;
 }
 
-static int col(const bp_table *t, const char *name)
-{
-    for (int k = 0; k < t->ncols; ++k)
-        if (!strcmp(t->names[k], name))
-            return k;
-    return -1;
-}
-
 /* max |a - b| of a column over max |b| (INFINITY: tables that do not match). */
 static double rel_diff(const bp_table *a, const bp_table *b, const char *name)
 {
-    int ca = col(a, name), cb = col(b, name);
+    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
     double e = 0.0, s = 0.0;
     if (ca < 0 || cb < 0 || a->nrows != b->nrows)
         return INFINITY;
