@@ -222,11 +222,21 @@ done
 
 # standard output is an output like the files: a full disk or a closed stdout is an error
 # (exit 4) with its reason; a reader that leaves early (| head) is not
-for c in "keys" "modes $good --modes 3" "run $good -o $tmp/so-run" \
-         "compare $good --models linear -o $tmp/so-cmp" \
-         "converge $good --rtol 1e-3 --methods bdf --solvers dense --no-plot -o $tmp/so-cv"; do
+for c in "keys" "modes $good --modes 3"; do
   expect 4 "cannot write to standard output: No space left on device" "${c%% *} > /dev/full" -- \
     sh -c "exec \"\$0\" $c > /dev/full" "$BPSIM"
+  grep -q "were written\|not written" "$tmp/err" && bad "${c%% *} > /dev/full speaks of outputs: $(cat "$tmp/err")"
+done
+# a command that committed its outputs and then failed only on stdout says both: DIR/
+# is there, standard output failed (still exit 4: a failed write is never silent)
+for c in "run $good -o $tmp/so-run" "compare $good --models linear -o $tmp/so-cmp" \
+         "converge $good --rtol 1e-3 --methods bdf --solvers dense --no-plot -o $tmp/so-cv" \
+         "modes --kappa-o 1:2:3 --mu-r 5 --modes 2 -o $tmp/so-mod" \
+         "sweep $good --vary beam.mu_r=1,2 --plan -o $tmp/so-sw"; do
+  d=$(echo "$c" | sed 's/.* -o //')
+  expect 4 "the outputs in $d/ were written; cannot write to standard output: No space left on device" \
+    "${c%% *} -o DIR > /dev/full names DIR as written" -- sh -c "exec \"\$0\" $c > /dev/full" "$BPSIM"
+  [ -d "$d" ] && ok "${c%% *} > /dev/full: $d/ is there" || bad "${c%% *} > /dev/full: no $d/"
 done
 expect 4 "cannot write to standard output: Bad file descriptor" "modes with stdout closed" -- \
   sh -c 'exec "$0" modes "$1" >&-' "$BPSIM" "$good"

@@ -142,6 +142,9 @@ int cli_load_case(const char *cmd, const char *path, int n_set, const char *cons
  * with SIGPIPE at its default the process ends silently as usual. */
 void cli_stdout_init(void);
 int cli_close_stdout(const char *cmd, int rc);
+/* The command committed its outputs into dir (copied): a failed stdout then says that
+ * DIR/ was written and only standard output failed (still exit 4: no write is silent). */
+void cli_note_written(const char *dir);
 /* "point" or "points" for n: counts in messages read "1 point", "2 points". */
 #define CLI_PL(n, word) ((n) == 1 ? word : word "s")
 

@@ -1,6 +1,7 @@
 /* common.c - helpers shared by the subcommands (cli.h). */
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -22,6 +23,16 @@ int cli_nomem(const char *cmd)
 {
     fprintf(stderr, "bpsim %s: out of memory\n", cmd);
     return CLI_EXIT_NOMEM;
+}
+
+/* the output directory the command committed (a copy), for the message of a failed
+ * stdout */
+static char *written_dir;
+
+void cli_note_written(const char *dir)
+{
+    free(written_dir);
+    written_dir = strdup(dir);   /* out of memory: the message just does not name it */
 }
 
 void cli_stdout_init(void)
@@ -46,11 +57,19 @@ int cli_close_stdout(const char *cmd, int rc)
         failed = 1;
         err = errno;
     }
-    if (!failed || err == EPIPE)   /* the reader left (| head): not an error */
+    if (!failed || err == EPIPE) {   /* the reader left (| head): not an error */
+        free(written_dir);
         return rc;
-    if (err)
-        fprintf(stderr, "bpsim %s: cannot write to standard output: %s\n", cmd, strerror(err));
+    }
+    /* only stdout failed: the committed outputs are there, and the message says so */
+    if (written_dir)
+        fprintf(stderr, "bpsim %s: the outputs in %s/ were written; ", cmd, written_dir);
     else
-        fprintf(stderr, "bpsim %s: cannot write to standard output (a write failed)\n", cmd);
+        fprintf(stderr, "bpsim %s: ", cmd);
+    if (err)
+        fprintf(stderr, "cannot write to standard output: %s\n", strerror(err));
+    else
+        fprintf(stderr, "cannot write to standard output (a write failed)\n");
+    free(written_dir);
     return rc ? rc : CLI_EXIT_IO;
 }

@@ -274,6 +274,7 @@ static int write_compare(const bp_case *base, const variant *v, int nv, int ref,
         fprintf(stderr, "bpsim compare: cannot write %s/compare.csv: %s\n", dir, err);
         return CLI_EXIT_IO;
     }
+    cli_note_written(dir);
     if (failures)
         printf("bpsim compare: %d %s, %d failed (see above) -> %s/compare.csv\n", nv,
                CLI_PL(nv, "variant"), failures, dir);
@@ -323,7 +324,8 @@ const cli_command cli_cmd_compare = {
     .summary = "the same case as each model: peaks, times, differences from the coupled\n"
                "model, CVODE statistics; DIR/compare.csv and DIR/<variant>/ histories",
     .notes = "exit status: 0 every variant ran, 2 bad input, 3 a variant failed (compare.csv\n"
-             "marks it), 4 output not written\n",
+             "marks it), 4 an output not written (or only standard output failed: the\n"
+             "message says which)\n",
     .opts = compare_opts,
     .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
     .run = compare_main,

@@ -326,6 +326,7 @@ static int write_outputs(const char *dir, const conv_rows *R, const char *slopes
         fprintf(stderr, "bpsim converge: cannot write the study into %s (%s)\n", dir, err);
         return CLI_EXIT_IO;
     }
+    cli_note_written(dir);
     return 0;
 }
 
@@ -763,7 +764,8 @@ const cli_command cli_cmd_converge = {
     .notes = "reference: the exact closed form for model.type = linear, otherwise BDF at\n"
              "rtol = smallest/100 (stated in the output).\n"
              "exit status: 0 written (failed runs are marked), 2 bad input, 3 the reference run\n"
-             "failed, 4 output not written\n",
+             "failed, 4 an output not written (or only standard output failed: the message\n"
+             "says which)\n",
     .opts = conv_opts,
     .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
     .run = converge_main,

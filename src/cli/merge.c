@@ -40,6 +40,7 @@ static int merge_main(const cli_command *cmd, int n, char **pos, void *args)
         fprintf(stderr, "bpsim merge: %s\n", err);
         return cli_exit(rc);
     }
+    cli_note_written(out);
     fprintf(stderr, "bpsim: merged %ld %s (%ld ok, %ld failed%s) from %d director%s in "
             "%.3g s -> %s/sweep.csv\n", n_ok + n_failed, CLI_PL(n_ok + n_failed, "point"),
             n_ok, n_failed,
@@ -54,7 +55,7 @@ const cli_command cli_cmd_merge = {
     .summary = "join the shards of a sweep into OUT/sweep.csv",
     .notes = "Missing points are an error unless --partial.\n"
              "exit status: 0 all ok, 2 bad input or points missing, 3 some point failed,\n"
-             "4 output not written\n",
+             "4 an output not written (or only standard output failed: the message says which)\n",
     .opts = merge_opts,
     .min_pos = 1, .max_pos = -1, .pos_name = "a sweep directory to join",
     .run = merge_main,

@@ -100,6 +100,7 @@ static int write_tables(int n, const bp_table *const *t, const char *dir,
         fprintf(stderr, "bpsim: %s\n", err);
         return CLI_EXIT_IO;
     }
+    cli_note_written(dir);
     return 0;
 }
 

@@ -318,6 +318,7 @@ void cli_print_overview(FILE *out)
     }
     fprintf(out, "  bpsim help [CMD | --man]\n      this overview, one command's help (as bpsim CMD "
             "--help), or the manual page\n      bpsim(1) in roff\n\n"
-            "exit status: 0 ok, 2 bad input, 3 solver failure, 4 output not written,\n"
-            "5 out of memory, 128+N ended by signal N\n");
+            "exit status: 0 ok, 2 bad input, 3 solver failure, 4 an output not written (or\n"
+            "only standard output failed: the message says which), 5 out of memory, 128+N\n"
+            "ended by signal N\n");
 }

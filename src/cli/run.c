@@ -72,6 +72,7 @@ static int run_main(const cli_command *cmd, int npos, char **pos, void *args)
             fprintf(stderr, "bpsim run: %s\nbpsim run: no output written\n", e.message);
             rc = CLI_EXIT_IO;
         } else {
+            cli_note_written(dir);
             bpsim_result_stats(r, &st);
             printf("bpsim: %s (%s model, %d states, %s) -> %s/  [%ld steps, %.3f s]\n",
                    bpsim_case_name(c), bpsim_result_model(r), st.states, st.method, dir,
@@ -95,8 +96,9 @@ const cli_command cli_cmd_run = {
              "trapezoidal or S-curve point-to-point move); docs/base-motion.md.  The\n"
              "integrator: solver.method = bdf | adams | exact | erk | auto and\n"
              "solver.error_norm = component | response (docs/solvers.md).\n"
-             "exit status: 0 written, 2 bad input, 3 solver failure, 4 output not written,\n"
-             "5 out of memory, 128+N ended by signal N\n",
+             "exit status: 0 written, 2 bad input, 3 solver failure, 4 an output not written\n"
+             "(or only standard output failed: the message says which), 5 out of memory,\n"
+             "128+N ended by signal N\n",
     .opts = run_opts,
     .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
     .run = run_main,

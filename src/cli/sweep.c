@@ -111,9 +111,13 @@ static int write_plan_only(const bp_sweep_plan *p, const char *dir, int rank)
     char err[2048] = "";
     int rc = bp_sweep_store_lock(dir, 1, err, sizeof err);
     if (!rc) rc = bp_sweep_store_open(dir, p, err, sizeof err);
-    if (rc) fprintf(stderr, "bpsim sweep: %s\n", err);
-    else printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n",
-                p->n_points, CLI_PL(p->n_points, "point"), p->fingerprint, dir);
+    if (rc) {
+        fprintf(stderr, "bpsim sweep: %s\n", err);
+    } else {
+        cli_note_written(dir);
+        printf("bpsim: sweep plan: %ld %s (fingerprint %s) -> %s/plan.csv\n", p->n_points,
+               CLI_PL(p->n_points, "point"), p->fingerprint, dir);
+    }
     return rc;
 }
 
@@ -163,6 +167,7 @@ static int finish_sweep(const sweep_args *a, const bp_sweep_plan *p, const char 
             fprintf(stderr, "bpsim sweep: %s\n", err);
             return CLI_EXIT_IO;
         }
+        cli_note_written(dir);
         failed = n_failed;
         fprintf(stderr, "bpsim: sweep %s: %ld %s (%ld resumed, %ld run, %ld failed) in "
                 "%.3g s, %.4g points/s on %d %s%s -> %s/sweep.csv\n", p->case_name,
@@ -272,8 +277,9 @@ const cli_command cli_cmd_sweep = {
              "fingerprint covers the records' bytes) and --vary base.record_scale=0.5,1\n"
              "(docs/base-motion.md, section 5).\n"
              "exit status: 0 every point ok; 2 bad input; 3 some point failed (its row says why;\n"
-             "sweep.csv is still written); 4 output not written; 128+signal interrupted (the\n"
-             "points stored so far are kept: rerun with --resume)\n",
+             "sweep.csv is still written); 4 an output not written (or only standard output\n"
+             "failed: the message says which); 128+signal interrupted (the points stored so\n"
+             "far are kept: rerun with --resume)\n",
     .opts = sweep_opts,
     .min_pos = 1, .max_pos = 1, .pos_name = "a case file",
     .run = sweep_main,
