@@ -147,6 +147,31 @@ warned "--set base.amplitude_m=0.01 --set base.frequency_hz=1 --set solver.t_end
 warned "--set base.motion=sine --set base.amplitude_m=0.01 --set base.frequency_hz=1 --set base.move_distance_m=2 --set solver.t_end_s=1" \
   "base.motion = sine: base.record_file (record), base.move_distance_m (move) not used" \
   "a sine case with a record file and a move distance warns"
+warned "--set base.motion=sine --set base.amplitude_m=0.01 --set base.frequency_hz=1 --set base.record_pad_s=0 --set base.move_start_s=0 --set solver.t_end_s=1" \
+  "base.motion = sine: base.record_file (record), base.record_pad_s (record), base.move_start_s (move) not used" \
+  "a sine case given a record's pad and a move's start (their defaults) warns"
+# solver keys the method does not read, given by the case (here --set; a default never
+# warns): the closed form takes no error norm, Runge-Kutta pair or linear solver
+warned "--set solver.error_norm=component --set solver.erk_order=8 --set solver.linear_solver=auto" \
+  "solver.method = exact: solver.error_norm, solver.erk_order, solver.linear_solver not used" \
+  "exact given an error norm, an erk order and a linear solver warns"
+warned "--set solver.method=adams --set solver.linear_solver=dense --set solver.erk_order=4 --set solver.rtol=1e-6" \
+  "solver.method = adams: solver.erk_order, solver.linear_solver not used" \
+  "adams given a linear solver and an erk order warns (rtol is used)"
+warned "--set solver.method=erk --set solver.linear_solver=klu --set solver.erk_order=4 --set solver.rtol=1e-6" \
+  "solver.method = erk: solver.linear_solver not used" "erk given a linear solver warns"
+# base.record_pad_s only sets the end of a run without solver.t_end_s
+warned "--set base.record_pad_s=0.5 --set solver.t_end_s=1" \
+  "solver.t_end_s is given: base.record_pad_s (the zeros after the record, which only set the end of a run without solver.t_end_s) not used" \
+  "record_pad_s with t_end_s given warns"
+rm -rf "$tmp/out"
+"$BPSIM" run "$tmp/case.ini" --set base.record_pad_s=0.5 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
+  [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&
+  ok "record_pad_s without t_end_s (it ends the run) does not warn" || bad "record_pad_s alone: $(cat "$tmp/err")"
+rm -rf "$tmp/out"
+"$BPSIM" run "$tmp/case.ini" --set solver.method=bdf --set solver.linear_solver=dense --set solver.error_norm=response --set solver.t_end_s=1 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
+  [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&
+  ok "bdf given its linear solver and error norm does not warn" || bad "bdf keys: $(cat "$tmp/err")"
 rm -rf "$tmp/out"
 "$BPSIM" run "$tmp/case.ini" --set solver.t_end_s=1 -o "$tmp/out" >/dev/null 2>"$tmp/err" &&
   [ ! -s "$tmp/err" ] && ! grep -q '"warnings"' "$tmp/out/summary.json" &&

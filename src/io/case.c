@@ -221,6 +221,7 @@ static const key_def keys[] = {
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])
+_Static_assert(N_KEYS <= BP_MAX_KEYS, "bp_case.given holds a flag per key");
 
 /* Which keys were given, and where, so that duplicates, requirements and consistency
  * errors can name the line. */
@@ -694,6 +695,7 @@ static int on_ini_entry(void *user, const char *section, const char *name, const
         return 1;
     }
     p->given_line[idx] = p->line;
+    p->c->given[idx] = 1;
     if (assign(p->c, k, value, p->file, p->line, p->err))
         p->failed = 1;
     return 1;
@@ -734,7 +736,14 @@ static int set_with_ctx(parse_ctx *p, const char *assignment)
         return BP_ERR_INPUT;
     }
     p->given_line[idx] = -1;   /* given on the command line */
+    p->c->given[idx] = 1;
     return assign(p->c, k, value, "--set", 0, p->err);
+}
+
+int bp_case_given(const bp_case *c, const char *section, const char *key)
+{
+    int idx;
+    return find_key(section, key, &idx) && c->given[idx];
 }
 
 int bp_case_set(bp_case *c, const char *assignment, bp_case_error *err)

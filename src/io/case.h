@@ -32,6 +32,7 @@ typedef enum { BP_ANGLE_THETA, BP_ANGLE_PHI } bp_delayed_angle;
 typedef enum { BP_BASE_SINE, BP_BASE_RECORD, BP_BASE_MOVE } bp_base_motion;
 
 #define BP_MAX_PATH 512   /* longest base.record_file */
+#define BP_MAX_KEYS 96    /* room for a flag per key of the key table (bp_case.given) */
 
 typedef struct bp_case_s {
     /* [beam] */
@@ -85,6 +86,8 @@ typedef struct bp_case_s {
     int shape_points;
     /* bookkeeping */
     int t_end_given;                 /* solver.t_end_s set by the file or --set          */
+    unsigned char given[BP_MAX_KEYS]; /* key i of the key table set by the file or --set
+                                        (bp_case_given): a default is never "given"   */
     char name[256];                  /* case name: file basename without .ini */
     char path[1024];
 } bp_case;
@@ -122,6 +125,9 @@ int bp_case_load(const char *path, int n_set, const char *const *set, int modes_
 int bp_case_read_text(const char *path, char **text, size_t *len, bp_case_error *err);
 int bp_case_load_text(const char *path, const char *text, size_t len, int n_set,
                       const char *const *set, int modes_only, bp_case *c, bp_case_error *err);
+
+/* 1 when section.key was set by the case file or a --set (not left at its default). */
+int bp_case_given(const bp_case *c, const char *section, const char *key);
 
 /* Apply one "section.key=value" override to an already-loaded case (no validation). */
 int bp_case_set(bp_case *c, const char *assignment, bp_case_error *err);

@@ -385,9 +385,9 @@ static void add_motion_warning(const bp_case *c, const bp_model *m, bp_run_resul
 }
 
 /* Keys of a motion the case does not run (base.record_file in a sine case: a forgotten
- * base.motion = record would otherwise run the sine without a word); only the keys
- * without a default can be told apart from not given.  Cable and axial models have no
- * base. */
+ * base.motion = record would otherwise run the sine without a word): the keys without a
+ * default when set, the others when the case file or a --set gives them (bp_case_given;
+ * a default is never reported).  Cable and axial models have no base. */
 static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
 {
     if (c->type == BP_MODEL_CABLE || c->type == BP_MODEL_AXIAL)
@@ -399,7 +399,15 @@ static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
         {BP_BASE_RECORD, isfinite(c->record_scale), "record_scale"},
         {BP_BASE_MOVE, isfinite(c->move_distance_m), "move_distance_m"},
         {BP_BASE_MOVE, isfinite(c->move_max_speed_m_s), "move_max_speed_m_s"},
-        {BP_BASE_MOVE, isfinite(c->move_max_accel_m_s2), "move_max_accel_m_s2"}};
+        {BP_BASE_MOVE, isfinite(c->move_max_accel_m_s2), "move_max_accel_m_s2"},
+        {BP_BASE_SINE, bp_case_given(c, "base", "decay_1_s"), "decay_1_s"},
+        {BP_BASE_SINE, bp_case_given(c, "base", "duration_s"), "duration_s"},
+        {BP_BASE_RECORD, bp_case_given(c, "base", "record_format"), "record_format"},
+        {BP_BASE_RECORD, bp_case_given(c, "base", "record_quantity"), "record_quantity"},
+        {BP_BASE_RECORD, bp_case_given(c, "base", "baseline"), "baseline"},
+        {BP_BASE_RECORD, bp_case_given(c, "base", "record_pad_s"), "record_pad_s"},
+        {BP_BASE_MOVE, bp_case_given(c, "base", "move_max_jerk_m_s3"), "move_max_jerk_m_s3"},
+        {BP_BASE_MOVE, bp_case_given(c, "base", "move_start_s"), "move_start_s"}};
     static const char *const motion[3] = {"sine", "record", "move"};
     char buf[sizeof r->warnings[0]];
     size_t o = 0;
@@ -414,8 +422,40 @@ static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
     add_warning(r, w);
 }
 
+/* Solver keys the case gives (file or --set; a default is never reported) that the
+ * method it runs does not read: the closed form (solver.method = exact, docs/solvers.md)
+ * takes no tolerance, error norm, linear solver or Runge-Kutta pair; the order of the
+ * pair means nothing to bdf and adams; adams (fixed-point iteration) and erk solve no
+ * Newton system.  base.record_pad_s only sets the end of a run that does not give
+ * solver.t_end_s.  solver.rtol and solver.atol under exact are not reported yet: the
+ * shipped cases/stiffness-sweep.ini gives them for its documented
+ * --set solver.method=bdf alternative, and its summary must not change. */
+static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
+{
+    int exact = c->method == BP_METHOD_EXACT;
+    struct { int unused; const char *key; } k[] = {
+        {exact, "error_norm"},
+        {c->method != BP_METHOD_ERK && c->method != BP_METHOD_AUTO, "erk_order"},
+        {c->method != BP_METHOD_BDF && c->method != BP_METHOD_AUTO, "linear_solver"}};
+    char buf[sizeof r->warnings[0]];
+    size_t o = 0;
+    for (size_t i = 0; i < sizeof k / sizeof k[0]; ++i)
+        if (k[i].unused && bp_case_given(c, "solver", k[i].key))
+            o += (size_t)snprintf(buf + o, sizeof buf - o, "%ssolver.%s", o ? ", " : "",
+                                  k[i].key);
+    if (o) {
+        char w[sizeof r->warnings[0]];
+        snprintf(w, sizeof w, "solver.method = %s: %.300s not used",
+                 bp_method_name(c->method), buf);
+        add_warning(r, w);
+    }
+    if (c->motion == BP_BASE_RECORD && c->t_end_given && bp_case_given(c, "base", "record_pad_s"))
+        add_warning(r, "solver.t_end_s is given: base.record_pad_s (the zeros after the "
+                    "record, which only set the end of a run without solver.t_end_s) not used");
+}
+
 /* The snapshot times after t_end (named, as many as fit), the motion that outlasts the
- * run, keys of another motion and the model's caveat. */
+ * run, keys of another motion or method and the model's caveat. */
 static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
 {
     int in = snapshots_in_run(c);
@@ -434,6 +474,7 @@ static void add_warnings(const bp_case *c, const bp_model *m, bp_run_result *r)
     }
     add_motion_warning(c, m, r);
     add_unused_motion_keys(c, r);
+    add_unused_solver_keys(c, r);
     if (m->warning)
         add_warning(r, m->warning);
 }

@@ -11,7 +11,7 @@
 #include "ode/solver.h"
 #include "io/table.h"
 
-#define BP_RUN_MAX_WARNINGS 4
+#define BP_RUN_MAX_WARNINGS 8
 
 typedef struct {
     bp_table history;      /* model columns at every output.dt_s                    */
