@@ -74,6 +74,25 @@ bad_record nan.at2 "${at2h}NPTS=   3, DT=   .0100 SEC\n 0.1 NaN 0.3\n" \
   "nan.at2:5: .*not a finite number" "AT2: NaN"
 bad_record nohdr.at2 "${at2h}5 values follow\n" "nohdr.at2:4: .*NPTS= N, DT= dt" "AT2: no NPTS line"
 bad_record dt0.at2 "${at2h}NPTS=   3, DT=   0 SEC\n1 2 3\n" "dt0.at2:4: .*DT = 0 s must be > 0" "AT2: DT = 0"
+# strtod reads hexadecimal and inf / nan / infinity: none of them is a sample's number
+bad_record hex.csv '0,0\n0.01,0x10\n' "hex.csv:2: .*value '0x10' is not a finite number" "a hexadecimal value"
+bad_record hexp.csv '0,0\n0x1p-4,1\n' "hexp.csv:2: .*time '0x1p-4' is not a finite number" "a hexadecimal time"
+bad_record hex1.csv '0x0,5\n0.5,1\n' "hex1.csv:1: .*time '0x0' is not a finite number" "hexadecimal in the first line"
+bad_record infty.csv '0,0\n0.01,Infinity\n' "infty.csv:2: .*'Infinity' is not a finite number" "Infinity"
+bad_record nanp.csv '0,0\n0.01,nan(123)\n' "nanp.csv:2: .*'nan(123)' is not a finite number" "nan(123)"
+bad_record hex.at2 "${at2h}NPTS=   3, DT=   .0100 SEC\n 0.1 0x10 0.3\n" \
+  "hex.at2:5: .*'0x10' is not a finite number" "AT2: a hexadecimal value"
+bad_record inf.at2 "${at2h}NPTS=   3, DT=   .0100 SEC\n 0.1 -infinity 0.3\n" \
+  "inf.at2:5: .*'-INFINITY' is not a finite number\|inf.at2:5: .*'-infinity' is not a finite number" "AT2: -infinity"
+bad_record hexn.at2 "${at2h}NPTS= 0x3, DT= .0100 SEC\n 0.1 0.2 0.3\n" \
+  "hexn.at2:4: .*NPTS= N, DT= dt" "AT2: a hexadecimal NPTS"
+bad_record hexo.at2 "${at2h}  0x3  .0100 NPTS, DT\n 0.1 0.2 0.3\n" \
+  "hexo.at2:4: .*NPTS= N, DT= dt" "AT2: a hexadecimal count in the old header"
+# a second NPTS= or DT= on the header line: which one is meant is not known
+bad_record npts2.at2 "${at2h}NPTS= 3, DT= .0100 SEC, NPTS= 2\n 0.1 0.2 0.3\n" \
+  "npts2.at2:4: .*ambiguous AT2 header line: NPTS= given twice" "AT2: NPTS= twice"
+bad_record dt2.at2 "${at2h}NPTS= 3, DT= .0100 SEC DT =.02\n 0.1 0.2 0.3\n" \
+  "dt2.at2:4: .*ambiguous AT2 header line: DT= given twice" "AT2: DT= twice"
 bad_record short.at2 'PEER\nEVENT\n' "short.at2.*header needs 4 lines" "AT2: a short header"
 bad_record huge.at2 "${at2h}NPTS= 2000000, DT= .0050 SEC\n" \
   "huge.at2:4: .*record too long: NPTS = 2000000 (at most 1000000" "AT2: NPTS over the limit"

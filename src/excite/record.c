@@ -86,12 +86,30 @@ static int next_line(lines *L, bp_record_error *e)
     return 1;
 }
 
-/* A number token: the whole token, finite.  Returns 0, or -1. */
+/* strtod at s, but only a decimal number: strtod also reads hexadecimal ("0x10" = 16,
+ * "0x1p3") and inf / nan / infinity, which no record writes for a sample; such a
+ * spelling is not a number (*end = s, NAN).  Every character strtod took after the
+ * leading blanks must be a digit, a sign, the point or an exponent's e. */
+static double decimal(const char *s, char **end)
+{
+    double v = strtod(s, end);
+    const char *c = s;
+    while (isspace((unsigned char)*c))   /* strtod skips leading blanks */
+        ++c;
+    for (; c < *end; ++c)
+        if (!isdigit((unsigned char)*c) && !strchr("+-.eE", *c)) {
+            *end = (char *)s;
+            return NAN;
+        }
+    return v;
+}
+
+/* A number token: the whole token, decimal, finite.  Returns 0, or -1. */
 static int number(const char *tok, double *v)
 {
     char *end;
     errno = 0;
-    *v = strtod(tok, &end);
+    *v = decimal(tok, &end);
     if (end == tok || *end)
         return -1;
     if (!isfinite(*v) || (errno == ERANGE && fabs(*v) > 1.0))
@@ -139,7 +157,8 @@ static int csv_sample(bp_record *r, lines *L, char *s, int *prev_line, bp_record
         size_t n = strlen(f[i]);
         while (n && isspace((unsigned char)f[i][n - 1])) f[i][--n] = 0;
         if (number(f[i], &x[i]))
-            return fail(e, L->line, "%s '%s' is not a finite number", i ? "value" : "time",
+            return fail(e, L->line, "%s '%s' is not a finite number (a decimal number; "
+                        "not hexadecimal, inf or nan)", i ? "value" : "time",
                         cut(f[i], tb, sizeof tb));
     }
     if (r->n == 0 && x[0] < 0.0)
@@ -193,6 +212,19 @@ static int parse_csv(lines *L, bp_record *r, bp_record_error *e)
     return 0;
 }
 
+/* How many times `name` followed by '=' (blanks between allowed) occurs in s. */
+static int assignments(const char *s, const char *name)
+{
+    int k = 0;
+    size_t len = strlen(name);
+    for (const char *p = strstr(s, name); p; p = strstr(p + len, name)) {
+        const char *q = p + len;
+        while (*q == ' ' || *q == '\t') ++q;
+        k += *q == '=';
+    }
+    return k;
+}
+
 /* Line 4 of an AT2 file: "NPTS= 4000, DT= .0050 SEC" (or the older "4000 .0050 NPTS, DT"). */
 static int at2_counts(const char *s, int line, long *npts, double *dt, bp_record_error *e)
 {
@@ -202,18 +234,23 @@ static int at2_counts(const char *s, int line, long *npts, double *dt, bp_record
         up[i] = (char)toupper((unsigned char)s[i]);
     up[i] = 0;
     const char *pn = strstr(up, "NPTS"), *pd = strstr(up, "DT");
+    /* "NPTS= 4000, DT= .005, NPTS= 2000": which count is meant is not known; refused
+     * rather than the first one read */
+    if (assignments(up, "NPTS") > 1 || assignments(up, "DT") > 1)
+        return fail(e, line, "ambiguous AT2 header line: %s given twice: '%s'",
+                    assignments(up, "NPTS") > 1 ? "NPTS=" : "DT=", cut(s, tb, sizeof tb));
     double n = NAN, d = NAN;
     char *end;
     if (pn && pd && strchr(pn, '=') && strchr(pd, '=')) {
         const char *q = strchr(pn, '=') + 1, *r = strchr(pd, '=') + 1;
-        n = strtod(q, &end);
+        n = decimal(q, &end);
         if (end == q) n = NAN;
-        d = strtod(r, &end);
+        d = decimal(r, &end);
         if (end == r) d = NAN;
     } else if (pn) {
-        n = strtod(up, &end);
+        n = decimal(up, &end);
         const char *q = end;
-        d = strtod(q, &end);
+        d = decimal(q, &end);
         if (end == q) d = NAN;
     }
     if (!isfinite(n) || !isfinite(d))
@@ -256,7 +293,8 @@ static int parse_at2(lines *L, bp_record *r, bp_record_error *e)
         for (char *tok = strtok_r(L->buf, " \t,", &save); tok; tok = strtok_r(NULL, " \t,", &save)) {
             double v;
             if (number(tok, &v))
-                return fail(e, L->line, "'%s' is not a finite number", cut(tok, tb, sizeof tb));
+                return fail(e, L->line, "'%s' is not a finite number (a decimal number; not "
+                            "hexadecimal, inf or nan)", cut(tok, tb, sizeof tb));
             if (r->n == npts)
                 return fail(e, L->line, "more values than NPTS = %ld", npts);
             r->t_s[r->n] = (double)r->n * dt;
