@@ -69,5 +69,24 @@ grep -q '"warnings":.*cable.model = rigid' "$tmp/rigid/summary.json" &&
   ok "rigid cable, stop after the base has come to rest (f' = 3.8e-11 a_b w_b): no warning" ||
   bad "rigid cable, smooth stop: exit $rc: $(head -c 300 "$tmp/err")"
 
+# 3. bpsim compare prints each variant's caveats once on stderr, with the variant's name,
+# as bpsim run does (they are also in each variant's summary.json)
+"$BPSIM" compare "$cases/coupling-fig8.ini" --models linear,coupled --set solver.t_end_s=0.4 \
+  --set output.snapshots_s=0.2,5 -o "$tmp/cmpw" >"$tmp/out" 2>"$tmp/err"; rc=$?
+want="output.snapshots_s: 1 time after solver.t_end_s = 0.4 s dropped (5 s)"
+[ "$rc" -eq 0 ] && [ "$(count "$tmp/err" "^bpsim compare: linear: warning: $want")" -eq 1 ] &&
+  [ "$(count "$tmp/err" "^bpsim compare: coupled: warning: $want")" -eq 1 ] &&
+  [ "$(count "$tmp/err" "warning:")" -eq 2 ] &&
+  ok "compare: each variant's warning once on stderr, named by the variant" ||
+  bad "compare warnings: exit $rc: $(head -c 600 "$tmp/err")"
+grep -q "\"warnings\":.*$want" "$tmp/cmpw/linear/summary.json" &&
+  grep -q "\"warnings\":.*$want" "$tmp/cmpw/coupled/summary.json" &&
+  ok "compare: the same warnings in each variant's summary.json" ||
+  bad "compare: a variant's summary.json lacks its warning"
+"$BPSIM" compare "$cases/coupling-fig8.ini" --models linear --set solver.t_end_s=0.4 \
+  --set output.snapshots_s=0.2 -o "$tmp/cmpn" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ "$rc" -eq 0 ] && [ "$(count "$tmp/err" "warning")" -eq 0 ] &&
+  ok "compare: a variant without caveats prints none" || bad "compare without caveats: $(head -c 300 "$tmp/err")"
+
 echo "run warnings: $n checks, $fail failed"
 [ "$fail" -eq 0 ]

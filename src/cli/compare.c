@@ -202,6 +202,10 @@ static int run_variant(const bp_case *base, variant *x, const char *dir, int *no
     }
     bp_model_free(m);
     fprintf(stderr, "bpsim compare: %-20s %s\n", x->name, x->ok ? "ok" : x->err);
+    /* the run's caveats, each once as bpsim run prints them (also in the variant's
+     * summary.json) */
+    for (int i = 0; x->ok && i < x->r.n_warnings; ++i)
+        fprintf(stderr, "bpsim compare: %s: warning: %s\n", x->name, x->r.warnings[i]);
     return 0;
 }
 
