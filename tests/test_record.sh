@@ -174,6 +174,9 @@ warned "--set base.motion=sine --set base.amplitude_m=0.01 --set base.frequency_
 warned "--set solver.error_norm=component --set solver.erk_order=8 --set solver.linear_solver=auto" \
   "solver.method = exact: solver.error_norm, solver.erk_order, solver.linear_solver not used" \
   "exact given an error norm, an erk order and a linear solver warns"
+warned "--set solver.rtol=1e-6 --set solver.atol=1e-9 --set solver.max_steps=1000" \
+  "solver.method = exact: solver.rtol, solver.atol, solver.max_steps not used" \
+  "exact given tolerances and a step limit warns (the closed form reads none)"
 warned "--set solver.method=adams --set solver.linear_solver=dense --set solver.erk_order=4 --set solver.rtol=1e-6" \
   "solver.method = adams: solver.erk_order, solver.linear_solver not used" \
   "adams given a linear solver and an erk order warns (rtol is used)"

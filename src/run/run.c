@@ -436,7 +436,8 @@ static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
     struct { int unused; const char *key; } k[] = {
         {exact, "error_norm"},
         {c->method != BP_METHOD_ERK && c->method != BP_METHOD_AUTO, "erk_order"},
-        {c->method != BP_METHOD_BDF && c->method != BP_METHOD_AUTO, "linear_solver"}};
+        {c->method != BP_METHOD_BDF && c->method != BP_METHOD_AUTO, "linear_solver"},
+        {exact, "rtol"}, {exact, "atol"}, {exact, "max_steps"}, {exact, "max_step_s"}};
     char buf[sizeof r->warnings[0]];
     size_t o = 0;
     for (size_t i = 0; i < sizeof k / sizeof k[0]; ++i)
