@@ -107,10 +107,7 @@ static bpsim_status case_new(const char *path, const char *text, size_t len,
                            "(at most %zu)", n, max);
     }
     snprintf(c->path, sizeof c->path, "%s", path);
-    const char *base = strrchr(path, '/');
-    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
-    char *dot = strrchr(c->name, '.');
-    if (dot && dot != c->name) *dot = 0;
+    bp_case_name_of(path, c->name, sizeof c->name);
     memcpy(c->text, text, len);
     c->text[len] = 0;
     c->len = len;

@@ -383,10 +383,7 @@ int bp_sweep_plan_init(bp_sweep_plan *p, const char *case_path, int n_set,
         return BP_ERR_INPUT;
     }
     snprintf(p->case_path, sizeof p->case_path, "%s", case_path);
-    const char *base = strrchr(case_path, '/');
-    snprintf(p->case_name, sizeof p->case_name, "%s", base ? base + 1 : case_path);
-    char *dot = strrchr(p->case_name, '.');
-    if (dot && dot != p->case_name) *dot = 0;
+    bp_case_name_of(case_path, p->case_name, sizeof p->case_name);
     p->modes_only = modes_only;
     if (n_vary > BP_SWEEP_MAX_AXES) {
         snprintf(err, errlen, "at most %d --vary axes", BP_SWEEP_MAX_AXES);

@@ -1397,6 +1397,14 @@ static int load_stream(FILE *fp, const char *path, int n_set, const char *const 
 /* Defaults, then the case's path and name (the basename without its extension).  A path
  * longer than c->path is refused, never truncated (records resolve against it).
  * Returns 0 or 2. */
+void bp_case_name_of(const char *path, char *name, size_t len)
+{
+    const char *base = strrchr(path, '/');
+    snprintf(name, len, "%s", base ? base + 1 : path);
+    char *dot = strrchr(name, '.');
+    if (dot && dot != name) *dot = 0;
+}
+
 static int load_begin(const char *path, bp_case *c, bp_case_error *err)
 {
     memset(err, 0, sizeof *err);
@@ -1407,10 +1415,7 @@ static int load_begin(const char *path, bp_case *c, bp_case_error *err)
         return BP_ERR_INPUT;
     }
     snprintf(c->path, sizeof c->path, "%s", path);
-    const char *base = strrchr(path, '/');
-    snprintf(c->name, sizeof c->name, "%s", base ? base + 1 : path);
-    char *dot = strrchr(c->name, '.');
-    if (dot && dot != c->name) *dot = 0;
+    bp_case_name_of(path, c->name, sizeof c->name);
     return 0;
 }
 

@@ -105,6 +105,10 @@ typedef struct {
 /* Fill `c` with the defaults of every optional key (required keys are NaN/unset). */
 void bp_case_defaults(bp_case *c);
 
+/* The case's name from its file's path: the last component without its extension
+ * ("cases/paper.ini" -> "paper"; a leading dot is kept), into name (len bytes). */
+void bp_case_name_of(const char *path, char *name, size_t len);
+
 /* Parse the INI file `path`, then apply the `n_set` overrides "section.key=value" in
  * order, then validate.  `modes_only` relaxes the requirements to what `bpsim modes`
  * needs (kappa_o/mu_r may replace the physical beam and pendulum properties).
