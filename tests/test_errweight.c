@@ -33,6 +33,7 @@
 #include "run/run.h"
 #include "support/check.h"
 #include "support/paper_case.h"
+#include "support/tablediff.h"
 
 /* --- 1. groups --------------------------------------------------------------------- */
 
@@ -253,20 +254,6 @@ static int run_case(bp_case *c, bp_run_result *r)
     return rc ? -1 : 0;
 }
 
-/* max |a - b| over the rows of a column, relative to max |b|. */
-static double rel_diff(const bp_table *a, const bp_table *b, const char *name)
-{
-    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
-    double e = 0.0, s = 0.0;
-    if (ca < 0 || cb < 0 || a->nrows != b->nrows)
-        return INFINITY;
-    for (long i = 0; i < a->nrows; ++i) {
-        e = fmax(e, fabs(bp_table_at(a, i, ca) - bp_table_at(b, i, cb)));
-        s = fmax(s, fabs(bp_table_at(b, i, cb)));
-    }
-    return s > 0.0 ? e / s : INFINITY;
-}
-
 /* The wL and yp errors of case c (method, rtol set) relative to the reference ref, in
  * units of rtol: the larger of the two; INFINITY when the run fails. */
 static double error_in_rtol(bp_case c, const bp_run_result *ref, long *steps)
@@ -274,8 +261,8 @@ static double error_in_rtol(bp_case c, const bp_run_result *ref, long *steps)
     bp_run_result r;
     if (run_case(&c, &r))
         return INFINITY;
-    double e = fmax(rel_diff(&r.history, &ref->history, "wL_m"),
-                    rel_diff(&r.history, &ref->history, "yp_m"));
+    double e = fmax(bp_test_column_rel_diff(&r.history, &ref->history, "wL_m"),
+                    bp_test_column_rel_diff(&r.history, &ref->history, "yp_m"));
     *steps = r.stats.steps;
     bp_run_result_free(&r);
     return e / c.rtol;

@@ -30,6 +30,7 @@
 #include "run/run.h"
 #include "support/check.h"
 #include "support/paper_case.h"
+#include "support/tablediff.h"
 
 /* Run case c; returns 0 with the history in r, or -1 (printed). */
 static int run_case(const bp_case *c, bp_run_result *r, int every_sample, long *steps)
@@ -49,21 +50,6 @@ static int run_case(const bp_case *c, bp_run_result *r, int every_sample, long *
         *steps = r->stats.steps;
     bp_model_free(m);
     return rc ? -1 : 0;
-}
-
-/* max |a - b| of a column over the common rows, and max |b|. */
-static double max_diff(const bp_table *a, const bp_table *b, const char *name, double *scale)
-{
-    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
-    double e = 0.0, s = 0.0;
-    if (ca < 0 || cb < 0 || a->nrows != b->nrows)
-        return INFINITY;
-    for (long i = 0; i < a->nrows; ++i) {
-        e = fmax(e, fabs(bp_table_at(a, i, ca) - bp_table_at(b, i, cb)));
-        s = fmax(s, fabs(bp_table_at(b, i, cb)));
-    }
-    if (scale) *scale = s;
-    return e;
 }
 
 static void test_moves(void)
@@ -155,7 +141,7 @@ static void test_sampled_sine(void)
             if (write_sine_record(path, &sine, dts[k], q) || bp_test_validate(&c) ||
                 run_case(&c, &r, 0, NULL))
                 continue;
-            e[k] = max_diff(&r.history, &ref.history, "wL_m", &scale);
+            e[k] = bp_test_column_diff(&r.history, &ref.history, "wL_m", &scale);
             bp_run_result_free(&r);
         }
         printf("  sampled-sine %s record: max |wL - wL_sine| = %.3e, %.3e, %.3e m at dt = "
@@ -202,8 +188,8 @@ static void cvode_vs_exact(const char *what, bp_case c, int every_sample_too)
             CHECK(what, 0);
             continue;
         }
-        double s, e = max_diff(&r.history, &ex.history, "wL_m", &s), s2;
-        double e2 = max_diff(&r.history, &ex.history, "yp_m", &s2);
+        double s, e = bp_test_column_diff(&r.history, &ex.history, "wL_m", &s), s2;
+        double e2 = bp_test_column_diff(&r.history, &ex.history, "yp_m", &s2);
         printf("  %s, bdf rtol %g, stops %s: max |wL - exact| = %.3e m (%.2f rtol max|wL|), "
                "|yp - exact| %.3e m, %ld steps\n", what, c.rtol, every ? "at every sample" :
                "at kinks only", e, e / (c.rtol * s), e2, steps);
@@ -325,8 +311,8 @@ static void test_other_models(void)
             CHECK(k ? "coupled move run" : "delayed move run", 0);
             continue;
         }
-        double s, e = max_diff(&r.history, &rl.history, "wL_rel_m", &s);
-        double eb = max_diff(&r.history, &rl.history, "base_acc_m_s2", NULL);
+        double s, e = bp_test_column_diff(&r.history, &rl.history, "wL_rel_m", &s);
+        double eb = bp_test_column_diff(&r.history, &rl.history, "base_acc_m_s2", NULL);
         printf("  %s model, 5 cm S-curve move: max |wL_rel - linear| = %.3e of max %.4e m\n",
                k ? "coupled" : "delayed", e, s);
         CHECK(k ? "coupled: small move = linear closed form to 2 %"

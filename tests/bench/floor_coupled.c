@@ -31,6 +31,7 @@
 #include "modes/flexmodes.h"
 #include "ode/nvfast.h"
 #include "benchcsv.h"
+#include "floor_erk.h"
 
 typedef struct {
     int nf, n, klu, nnz, *colptr, *rowind;
@@ -259,12 +260,8 @@ int main(int argc, char **argv)
         yv[2 * nf] = f0;
         yv[2 * nf + 2] = fd0;
         if (!strcmp(method, "erk")) {     /* ERKStep, order 8, landing on every output */
-            void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
-            CK(ERKStepSetUserData(ark, &p));
-            CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
-            CK(ERKStepSetInterpolantDegree(ark, 3));
-            CK(ERKStepSStolerances(ark, rtol, atol));
-            CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+            void *ark = floor_erk_create(rhs, y, ctx, &p, rtol, atol);
+            CK(ark ? 0 : -1);
             output(&p, 0.0, yv, rows);
             for (long io = 1; io < nout; ++io) {
                 double t;

@@ -40,6 +40,7 @@
 #include "modes/flexmodes.h"
 #include "ode/nvfast.h"
 #include "benchcsv.h"
+#include "floor_erk.h"
 
 typedef struct {
     int nf, nc, n;
@@ -335,12 +336,8 @@ static double run_erk(prob *p, SUNContext ctx, N_Vector y, N_Vector yd, double r
 {
     int N = p->n;
     double *yv = N_VGetArrayPointer(y), *ydv = N_VGetArrayPointer(yd);
-    void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
-    CK(ERKStepSetUserData(ark, p));
-    CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
-    CK(ERKStepSetInterpolantDegree(ark, 3));
-    CK(ERKStepSStolerances(ark, rtol, atol));
-    CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+    void *ark = floor_erk_create(rhs, y, ctx, p, rtol, atol);
+    CK(ark ? 0 : -1);
     if (delay > 0)
         CK(ERKStepSetMaxStep(ark, delay));
     output(p, 0.0, yv, rows);

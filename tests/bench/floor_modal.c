@@ -39,6 +39,7 @@
 #include "modes/flexmodes.h"
 #include "ode/nvfast.h"
 #include "benchcsv.h"
+#include "floor_erk.h"
 
 typedef struct {
     int cable, n;
@@ -250,12 +251,8 @@ int main(int argc, char **argv)
                 yv[2 * j + 1] = p.nt[j] * sd0;
         }
         if (erk) {
-            void *ark = ERKStepCreate(rhs, 0.0, y, ctx);
-            CK(ERKStepSetUserData(ark, &p));
-            CK(ERKStepSetTableNum(ark, ARKODE_FEHLBERG_13_7_8));
-            CK(ERKStepSetInterpolantDegree(ark, 3));
-            CK(ERKStepSStolerances(ark, rtol, atol));
-            CK(ERKStepSetMaxNumSteps(ark, 100000000L));
+            void *ark = floor_erk_create(rhs, y, ctx, &p, rtol, atol);
+            CK(ark ? 0 : -1);
             output(&p, 0.0, yv, rows);
             for (long i = 1; i < nout; ++i) {
                 double tout = i * dt, t;

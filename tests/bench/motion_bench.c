@@ -19,6 +19,7 @@
 #include "io/case.h"
 #include "models/model.h"
 #include "run/run.h"
+#include "../support/tablediff.h"
 
 static int load(const char *path, int sine, int exact, int response, bp_case *c)
 {
@@ -43,20 +44,6 @@ static int load(const char *path, int sine, int exact, int response, bp_case *c)
     return 0;
 }
 
-/* max |a - b| of a column over max |b| (INFINITY: tables that do not match). */
-static double rel_diff(const bp_table *a, const bp_table *b, const char *name)
-{
-    int ca = bp_table_col(a, name), cb = bp_table_col(b, name);
-    double e = 0.0, s = 0.0;
-    if (ca < 0 || cb < 0 || a->nrows != b->nrows)
-        return INFINITY;
-    for (long i = 0; i < a->nrows; ++i) {
-        e = fmax(e, fabs(bp_table_at(a, i, ca) - bp_table_at(b, i, cb)));
-        s = fmax(s, fabs(bp_table_at(b, i, cb)));
-    }
-    return s > 0.0 ? e / s : INFINITY;
-}
-
 /* bp_run's wall time (s) and steps of one run; with ref, the wL and yp errors against it
  * (relative to their peaks); with keep, the history is moved there. */
 static double timed(const bp_case *c, long *steps, const bp_run_result *ref, double *e_wl,
@@ -74,8 +61,8 @@ static double timed(const bp_case *c, long *steps, const bp_run_result *ref, dou
     if (steps) *steps = r.stats.steps;
     if (rc) fprintf(stderr, "motion_bench: %s\n", err);
     if (!rc && ref) {
-        *e_wl = rel_diff(&r.history, &ref->history, "wL_m");
-        *e_yp = rel_diff(&r.history, &ref->history, "yp_m");
+        *e_wl = bp_test_column_rel_diff(&r.history, &ref->history, "wL_m");
+        *e_yp = bp_test_column_rel_diff(&r.history, &ref->history, "yp_m");
     }
     if (!rc && keep)
         *keep = r;
