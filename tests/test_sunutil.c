@@ -1,7 +1,8 @@
 /* test_sunutil.c - bp_sun_any_nonfinite (src/ode/sunutil.c), the check every RHS
  * evaluation of both integrators passes through: a NaN, +inf or -inf at any position
- * (each lane of its four partial sums and the remainder loop) is found, and finite values
- * of every magnitude and sign (the largest double, denormals, -0) are not. */
+ * (each lane of its eight partial sums over blocks of eight, the pair loop after them and
+ * the odd last element) is found, and finite values of every magnitude and sign (the
+ * largest double, denormals, -0) are not. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -9,7 +10,7 @@
 #include "ode/sunutil.h"
 #include "support/check.h"
 
-#define N 11              /* two blocks of four and a remainder of three */
+#define N 19              /* two blocks of eight, a pair and an odd last element */
 
 int main(void)
 {

@@ -13,9 +13,13 @@
  * cases a = +-1, a = b, z aliasing x or y included; sums accumulated in index order), so
  * results are bitwise identical to the library's as long as the compiler neither
  * contracts a*b+c into an FMA nor reassociates (bpsim builds with -std=c11, whose
- * default is -ffp-contract=off, and without -ffast-math).  The fused operations
- * (linear combination, scale-add-multi, dot-product-multi) are enabled: they give the
- * same results as the library's fallback of one scale and repeated linear sums. */
+ * default is -ffp-contract=off, and without -ffast-math).  The loops work on packed pairs
+ * of doubles (SSE2), which round each element exactly as the scalar operation does.  The
+ * fused operations (linear combination, scale-add-multi, dot-product-multi) are enabled:
+ * they give the same results as the library's fallback of one scale and repeated linear
+ * sums.  The linear combination leaves out terms whose coefficient is 0 (repairing the
+ * sign of a zero result, nvfast.c), which is bitwise the library's result whenever the
+ * vectors with a zero coefficient are finite, as the integrators' vectors are. */
 #ifndef BPSIM_NVFAST_H
 #define BPSIM_NVFAST_H
 

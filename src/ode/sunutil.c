@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 void bp_sun_flag_name(bp_sun_flag_name_fn name_of, int flag, char *buf, size_t len)
 {
@@ -32,20 +33,34 @@ void bp_sun_quiet_errors(int code, const char *module, const char *function, cha
 }
 
 /* Branch-free: x * 0 is 0 for a finite x and NaN for an infinity or a NaN, so the sums
- * stay 0 exactly when every element is finite (four sums: independent additions).  It
+ * stay 0 exactly when every element is finite.  Eight partial sums in four packed pairs
+ * (GCC's vector extension: -O2 does not vectorise a floating-point reduction itself, since
+ * that reorders the sum; here the order is irrelevant, every term is +-0 or NaN).  It
  * runs on every RHS evaluation, where isfinite's per-element branch cost as much as a
  * modal block (docs/bench.md, the erk floor). */
+typedef double v2d __attribute__((vector_size(16)));
+
+static v2d load2(const double *p)
+{
+    v2d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
 int bp_sun_any_nonfinite(const double *v, int n)
 {
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    const v2d zero = {0.0, 0.0};
+    v2d s0 = zero, s1 = zero, s2 = zero, s3 = zero;
     int i = 0;
-    for (; i + 4 <= n; i += 4) {
-        s0 += v[i] * 0.0;
-        s1 += v[i + 1] * 0.0;
-        s2 += v[i + 2] * 0.0;
-        s3 += v[i + 3] * 0.0;
+    for (; i + 8 <= n; i += 8) {
+        s0 += load2(v + i) * zero;
+        s1 += load2(v + i + 2) * zero;
+        s2 += load2(v + i + 4) * zero;
+        s3 += load2(v + i + 6) * zero;
     }
-    for (; i < n; ++i)
-        s0 += v[i] * 0.0;
-    return (s0 + s1) + (s2 + s3) != 0.0;
+    for (; i + 2 <= n; i += 2)
+        s0 += load2(v + i) * zero;
+    double s = i < n ? v[i] * 0.0 : 0.0;
+    v2d t = (s0 + s1) + (s2 + s3);
+    return (t[0] + t[1]) + s != 0.0;
 }
