@@ -13,7 +13,9 @@
  * with coefficients that are 0 or -0: nvfast.c leaves those terms out, which is bitwise
  * the library's result whenever the vectors with a zero coefficient are finite; the data
  * include signed zeros and denormals whose products underflow to -0, where leaving the
- * terms out naively would change the sign of a zero result (checked to happen). */
+ * terms out naively would change the sign of a zero result (checked to happen).  All of
+ * it runs twice: with the operations bp_nvector_fast_ops installs (on a CPU with AVX2,
+ * the AVX2 linear combination) and with the baseline (SSE2) ones. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -344,48 +346,70 @@ static const struct {
 };
 #define NCASES ((int)(sizeof cases / sizeof cases[0]))
 
-int main(void)
+/* Every case at every length with the operations installed by install; ok[] collects. */
+static int run_lengths(int (*install)(N_Vector), int *ok, int *naive, int *inf_limit)
 {
-    bp_check_begin("nvfast");
-    if (SUNContext_Create(NULL, &ctx))
-        return 1;
-    int ok[NCASES], naive = 0, inf_limit = 1;
-    for (int c = 0; c < NCASES; ++c)
-        ok[c] = 1;
     for (int l = 0; l < NLEN; ++l) {
         n = lengths[l];
         for (int k = 0; k < NV; ++k) {
             r[k] = N_VNew_Serial(n, ctx);
             f[k] = N_VNew_Serial(n, ctx);
-            if (!r[k] || !f[k] || bp_nvector_fast_ops(f[k]) != 0)
-                return 1;
-        }
-        if (l == 0) {
-            N_Vector cl = N_VClone(f[0]);
-            CHECK("clone's linear combination is the compiled one",
-                  cl && cl->ops->nvlinearcombination == f[0]->ops->nvlinearcombination &&
-                      cl->ops->nvlinearcombination != NULL &&
-                      r[0]->ops->nvlinearcombination == NULL);
-            N_VDestroy(cl);
+            if (!r[k] || !f[k] || install(f[k]) != 0)
+                return -1;
         }
         for (int c = 0; c < NCASES; ++c)
             ok[c] &= cases[c].run();
-        naive += naive_skip_differences();
-        inf_limit &= zero_times_inf_left_out();
+        *naive += naive_skip_differences();
+        *inf_limit &= zero_times_inf_left_out();
         for (int k = 0; k < NV; ++k) {
             N_VDestroy(r[k]);
             N_VDestroy(f[k]);
         }
     }
-    for (int c = 0; c < NCASES; ++c) {
-        char name[160];
-        snprintf(name, sizeof name, "%s: bitwise, lengths 1-70", cases[c].what);
-        CHECK(name, ok[c]);
+    return 0;
+}
+
+int main(void)
+{
+    bp_check_begin("nvfast");
+    if (SUNContext_Create(NULL, &ctx))
+        return 1;
+    N_Vector v = N_VNew_Serial(4, ctx), b = N_VNew_Serial(4, ctx), w = N_VNew_Serial(4, ctx);
+    if (!v || !b || !w || bp_nvector_fast_ops(v) || bp_nvector_fast_ops_baseline(b))
+        return 1;
+    N_Vector cl = N_VClone(v);
+    CHECK("clone's linear combination is the compiled one",
+          cl && cl->ops->nvlinearcombination == v->ops->nvlinearcombination &&
+              cl->ops->nvlinearcombination != NULL && w->ops->nvlinearcombination == NULL);
+    int avx2 = v->ops->nvlinearcombination != b->ops->nvlinearcombination;
+    printf("  (this CPU runs the %s linear combination; both are checked)\n",
+           avx2 ? "AVX2" : "baseline");
+    N_VDestroy(cl);
+    N_VDestroy(v);
+    N_VDestroy(b);
+    N_VDestroy(w);
+    static const struct {
+        const char *name;
+        int (*install)(N_Vector);
+    } paths[] = {{"installed", bp_nvector_fast_ops}, {"baseline", bp_nvector_fast_ops_baseline}};
+    for (int p = 0; p < 2; ++p) {
+        int ok[NCASES], naive = 0, inf_limit = 1;
+        for (int c = 0; c < NCASES; ++c)
+            ok[c] = 1;
+        if (run_lengths(paths[p].install, ok, &naive, &inf_limit))
+            return 1;
+        for (int c = 0; c < NCASES; ++c) {
+            char name[200];
+            snprintf(name, sizeof name, "%s: bitwise, lengths 1-70 (%s)", cases[c].what,
+                     paths[p].name);
+            CHECK(name, ok[c]);
+        }
+        printf("  (leaving the zero terms out naively would differ in %d elements)\n",
+               naive);
+        CHECK("the signed-zero data catch a naive omission of the zero terms", naive > 0);
+        CHECK("documented limit: 0 inf is left out (library: NaN), the rest identical",
+              inf_limit);
     }
-    printf("  (leaving the zero terms out naively would differ in %d elements)\n", naive);
-    CHECK("the signed-zero data catch a naive omission of the zero terms", naive > 0);
-    CHECK("documented limit: 0 inf is left out (library: NaN), the rest identical",
-          inf_limit);
     SUNContext_Free(&ctx);
     return bp_check_end();
 }

@@ -406,7 +406,8 @@ static int lc_maybe_zero(v2d p)
 /* Elements j ... j+15 of the sum into dst[0..15]: eight pairs, eight independent
  * additions in flight for each term.  Every term is read before dst is written, so dst
  * may be X_0's own elements. */
-static void lc_block16(const lc_terms *t, sunindextype j, double *dst)
+__attribute__((always_inline)) static inline void lc_block16(const lc_terms *t,
+                                                            sunindextype j, double *dst)
 {
     const double *x = t->tx[0] + j;
     v2d c = t->tc[0], a0 = c * ld2(x), a1 = c * ld2(x + 2), a2 = c * ld2(x + 4),
@@ -462,7 +463,12 @@ static void lc_short(const lc_terms *t, double *z, int n)
     memcpy(z, a, (size_t)n * sizeof *a);
 }
 
-static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+/* The linear combination with the block kernel block (lc_block16, compiled for the
+ * baseline or for AVX2 below). */
+typedef void lc_block_fn(const lc_terms *t, sunindextype j, double *dst);
+
+__attribute__((always_inline)) static inline int
+lc_run(int nvec, realtype *c, N_Vector *X, N_Vector z, lc_block_fn *block)
 {
     if (nvec < 1)
         return -1;
@@ -492,18 +498,46 @@ static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
         return 0;
     }
     for (; j + 16 <= n; j += 16)
-        lc_block16(&t, j, zd + j);
+        block(&t, j, zd + j);
     if (j < n) {
         /* the last 16 elements, overlapping the blocks before by 16 - (n - j): of them
          * only the n - j not yet written are kept, computed from X_0's own elements if
          * z is X_0 (the others read overwritten ones and are discarded) */
         double last[16];
         sunindextype jl = n - 16;
-        lc_block16(&t, jl, last);
+        block(&t, jl, last);
         memcpy(zd + j, last + (j - jl), (size_t)(n - j) * sizeof *zd);
     }
     return 0;
 }
+
+/* The same kernel twice: for x86-64's baseline SSE2 and, chosen at run time when the CPU
+ * has it, with AVX2 enabled (the same pair arithmetic, VEX-encoded: the loads fold into
+ * the multiplications).  AVX2 has no FMA (a separate extension that bpsim does not
+ * enable), and -ffp-contract=off forbids contraction anyway: the bits are the same. */
+static void lc_block16_base(const lc_terms *t, sunindextype j, double *dst)
+{
+    lc_block16(t, j, dst);
+}
+
+static int linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+    return lc_run(nvec, c, X, z, lc_block16_base);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define NVFAST_AVX2 1
+__attribute__((target("avx2"))) static void lc_block16_avx2(const lc_terms *t,
+                                                             sunindextype j, double *dst)
+{
+    lc_block16(t, j, dst);
+}
+
+static int linear_combination_avx2(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+    return lc_run(nvec, c, X, z, lc_block16_avx2);
+}
+#endif
 
 /* Z_i = a_i x + Y_i: one linear sum per vector, as the fallback does */
 static int scale_add_multi(int nvec, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
@@ -525,6 +559,17 @@ static int dot_multi(int nvec, N_Vector x, N_Vector *Y, realtype *d)
 }
 
 int bp_nvector_fast_ops(N_Vector v)
+{
+    int rc = bp_nvector_fast_ops_baseline(v);
+#ifdef NVFAST_AVX2
+    __builtin_cpu_init();
+    if (rc == 0 && __builtin_cpu_supports("avx2"))
+        v->ops->nvlinearcombination = linear_combination_avx2;
+#endif
+    return rc;
+}
+
+int bp_nvector_fast_ops_baseline(N_Vector v)
 {
     if (!v || !v->ops || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL)
         return -1;

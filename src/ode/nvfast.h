@@ -14,7 +14,8 @@
  * results are bitwise identical to the library's as long as the compiler neither
  * contracts a*b+c into an FMA nor reassociates (bpsim builds with -std=c11, whose
  * default is -ffp-contract=off, and without -ffast-math).  The loops work on packed pairs
- * of doubles (SSE2), which round each element exactly as the scalar operation does.  The
+ * of doubles (SSE2; the linear combination's kernel VEX-encoded when the CPU has AVX2),
+ * which round each element exactly as the scalar operation does.  The
  * fused operations (linear combination, scale-add-multi, dot-product-multi) are enabled:
  * they give the same results as the library's fallback of one scale and repeated linear
  * sums.  The linear combination leaves out terms whose coefficient is 0 (repairing the
@@ -28,5 +29,9 @@
 /* Install the compiled operations in the serial vector v (before it is cloned).
  * Returns 0, or -1 when v is not a serial N_Vector (then v is unchanged). */
 int bp_nvector_fast_ops(N_Vector v);
+
+/* The same with every kernel compiled for x86-64's baseline (SSE2) only: what
+ * bp_nvector_fast_ops installs on a CPU without AVX2, for the tests of that path. */
+int bp_nvector_fast_ops_baseline(N_Vector v);
 
 #endif
