@@ -1,8 +1,8 @@
 /* test_sunutil.c - bp_sun_any_nonfinite (src/ode/sunutil.c), the check every RHS
  * evaluation of both integrators passes through: a NaN, +inf or -inf at any position
- * (each lane of its eight partial sums over blocks of eight, the pair loop after them and
- * the odd last element) is found, and finite values of every magnitude and sign (the
- * largest double, denormals, -0) are not. */
+ * (each lane of its eight partial sums over blocks of eight, then of the four, two and
+ * one left over, for every length up to 19) is found, and finite values of every magnitude
+ * and sign (the largest double, denormals, -0) are not. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -10,7 +10,7 @@
 #include "ode/sunutil.h"
 #include "support/check.h"
 
-#define N 19              /* two blocks of eight, a pair and an odd last element */
+#define N 19              /* up to two blocks of eight and every remainder 0 ... 7 */
 
 int main(void)
 {

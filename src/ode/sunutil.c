@@ -33,11 +33,11 @@ void bp_sun_quiet_errors(int code, const char *module, const char *function, cha
 }
 
 /* Branch-free: x * 0 is 0 for a finite x and NaN for an infinity or a NaN, so the sums
- * stay 0 exactly when every element is finite.  Eight partial sums in four packed pairs
- * (GCC's vector extension: -O2 does not vectorise a floating-point reduction itself, since
- * that reorders the sum; here the order is irrelevant, every term is +-0 or NaN).  It
- * runs on every RHS evaluation, where isfinite's per-element branch cost as much as a
- * modal block (docs/bench.md, the erk floor). */
+ * stay 0 exactly when every element is finite (the order of the sum is irrelevant: every
+ * term is +-0 or NaN).  Four packed pairs of partial sums over blocks of eight, then the
+ * four, two and one left over without a loop.  It runs on every RHS evaluation, where
+ * isfinite's per-element branch cost as much as a modal block (docs/bench.md, the erk
+ * floor; the packed version's timings there too). */
 typedef double v2d __attribute__((vector_size(16)));
 
 static v2d load2(const double *p)
@@ -58,8 +58,15 @@ int bp_sun_any_nonfinite(const double *v, int n)
         s2 += load2(v + i + 4) * zero;
         s3 += load2(v + i + 6) * zero;
     }
-    for (; i + 2 <= n; i += 2)
+    if (i + 4 <= n) {                   /* at most seven left: no loop, no chain */
         s0 += load2(v + i) * zero;
+        s1 += load2(v + i + 2) * zero;
+        i += 4;
+    }
+    if (i + 2 <= n) {
+        s2 += load2(v + i) * zero;
+        i += 2;
+    }
     double s = i < n ? v[i] * 0.0 : 0.0;
     v2d t = (s0 + s1) + (s2 + s3);
     return (t[0] + t[1]) + s != 0.0;
