@@ -304,24 +304,25 @@ int main(void)
 
     /* 6. all three methods on the work-precision diagram; the ERK line (order 8) has the
      * slope of its order against the work, err ~ steps^-8, on the linear case against its
-     * exact closed form: 3 modes (so that the steps follow the accuracy of the modes that
-     * carry the error, not the stability of a barely excited top mode) and outputs every
-     * 0.5 s (so that landing on them does not set the steps); rtol 1e-6 .. 1e-11, where
-     * the error lies between the pre-asymptotic range and round-off (~1e-15 m) */
+     * exact closed form: 10 modes over 5 s (650-2000 steps, past the pre-asymptotic range
+     * of a few dozen steps the 3-mode case took) and outputs every 0.5 s (so that landing
+     * on them does not set the steps); rtol 1e-5 .. 1e-9, the points whose error is above
+     * 1e-13 m (the closed form's digits end near 1e-14 m; at rtol 1e-10 the top mode's
+     * stability, not the tolerance, sets the steps) */
     snprintf(out2, sizeof out2, "%s/conv-erk", dir);
-    char *argv3[] = {case_path, "--set", "output.dt_s=0.5", "--set", "model.flex_modes=3",
-                     "--rtol", "1e-6:1e-11:6", "--atol-scale", "1e-6",
+    char *argv3[] = {case_path, "--set", "output.dt_s=0.5",
+                     "--rtol", "1e-5:1e-9:5", "--atol-scale", "1e-6",
                      "--methods", "bdf,adams,erk", "--solvers", "klu", "--outputs", "wL_m",
                      "-o", out2, "--no-plot"};
     rc = bpsim_converge((int)(sizeof argv3 / sizeof argv3[0]), argv3);
     snprintf(csv, sizeof csv, "%s/converge.csv", out2);
     n = read_rows(csv, rows, 256);
-    CHECK("converge --methods bdf,adams,erk: exit 0, 3 series x 6 rtols", rc == 0 && n == 18);
+    CHECK("converge --methods bdf,adams,erk: exit 0, 3 series x 5 rtols", rc == 0 && n == 15);
     double lx[6], ly[6], bdf_steps = 0.0, erk_steps = 0.0;
     int np = 0;
     for (int i = 0; i < n; ++i) {
         const row *w = &rows[i];
-        if (fabs(w->rtol - 1e-10) > 1e-16)
+        if (fabs(w->rtol - 1e-9) > 1e-17)
             continue;
         if (!strcmp(w->method, "erk"))
             erk_steps = w->steps;
@@ -330,7 +331,7 @@ int main(void)
     }
     for (int i = 0; i < n && np < 6; ++i) {
         const row *w = &rows[i];
-        if (strcmp(w->method, "erk") || !(w->err_max > 1e-14) || !(w->steps > 0))
+        if (strcmp(w->method, "erk") || !(w->err_max > 1e-13) || !(w->steps > 0))
             continue;
         lx[np] = w->steps;
         ly[np] = w->err_max;
@@ -342,7 +343,7 @@ int main(void)
     snprintf(what, sizeof what, "erk: slope d log err / d log steps = %.2f: order 8 (in [-9, "
              "-6.8]; order 6 would give ~-6), %d points", slope, np);
     CHECK(what, np >= 4 && slope >= -9.0 && slope <= -6.8);
-    snprintf(what, sizeof what, "rtol 1e-10: erk takes fewer steps than bdf (%.0f vs %.0f)",
+    snprintf(what, sizeof what, "rtol 1e-9: erk takes fewer steps than bdf (%.0f vs %.0f)",
              erk_steps, bdf_steps);
     CHECK(what, erk_steps > 0 && bdf_steps > erk_steps);
 

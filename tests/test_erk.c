@@ -4,8 +4,8 @@
  * 1. The linear paper case on ERK (order 8) against the exact closed form of every modal
  *    equation (solver.method = exact): every column within 1e-8 of its peak at rtol 1e-10;
  *    orders 6 and 4 converge too.
- * 2. The statistics: RHS evaluations per step as the table says (13 stages, the first
- *    reused), re-inits at the base stop accumulated like CVODE's.
+ * 2. The statistics: RHS evaluations per step as the table says (13: 12 new stages and
+ *    the derivative at the new point), re-inits at the base stop accumulated like CVODE's.
  * 3. A solver failure names the ERKStep flag, the time reached and the key to change.
  * 4. The delayed model (Fig. 8 case, 2 s) on ERK against the same model on BDF at tight
  *    tolerances (closer than BDF at a looser one) (the DDE oracles are in test_history.c, the coupled model's energy
@@ -125,15 +125,17 @@ static void test_stats_and_failure(void)
                r.stats.reinits, per);
         CHECK("one re-init (the base stop), statistics accumulated across it",
               r.stats.reinits == 1 && r.stats.steps > 100);
-        /* Fehlberg 13-7-8: 12 new stages per attempt, the first stage is the previous
-         * step's end slope; plus one evaluation per (re)start */
-        CHECK_ABS("RHS evaluations per attempt = 12 (+ restarts)", per, 12.0, 0.2);
+        /* Prince-Dormand 8(7): 12 new stages per attempt and the derivative at the new point
+         * (the next step's first stage and the dense output's end slope, erktable.c
+         * force_end_slope; ARKODE 6.4 alone reused the last stage's: 12); plus one
+         * evaluation per (re)start */
+        CHECK_ABS("RHS evaluations per attempt = 13 (+ restarts)", per, 13.0, 0.2);
         CHECK("no linear solver", !strcmp(r.stats.linear_solver, "none"));
         bp_run_result_free(&r);
     }
-    c.max_steps = 20;
+    c.max_steps = 3;
     rc = run_case(&c, &r, err, sizeof err);
-    printf("     max_steps = 20: %s\n", err);
+    printf("     max_steps = 3: %s\n", err);
     CHECK("max_steps exhausted: exit status 3", rc == 3);
     CHECK("the message names the flag, the time reached and the key",
           strstr(err, "ERKStep failed with ARK_TOO_MUCH_WORK at t = ") &&
@@ -197,7 +199,7 @@ static void test_frequency_and_stability(void)
     int stages[3], orders[3] = {4, 6, 8};
     for (int k = 0; k < 3; ++k) {
         CHECK("stability limit computed",
-              bp_solver_erk_stability(orders[k], &beta[k], &stages[k]) == 0);
+              bp_solver_erk_stability(orders[k], BP_ERK8_PRINCE_DORMAND, &beta[k], &stages[k]) == 0);
         printf("     order %d: %d stages, |R(i y)| <= 1 up to y = %.3f\n", orders[k], stages[k],
                beta[k]);
     }
@@ -207,7 +209,7 @@ static void test_frequency_and_stability(void)
     CHECK("0 < beta < stages for every pair", beta[0] > 0 && beta[0] < stages[0] &&
           beta[1] > 0 && beta[1] < stages[1] && beta[2] > 0 && beta[2] < stages[2]);
     CHECK("stage counts 5, 8, 13", stages[0] == 5 && stages[1] == 8 && stages[2] == 13);
-    CHECK("no order 5", bp_solver_erk_stability(5, &beta[0], &stages[0]) != 0);
+    CHECK("no order 5", bp_solver_erk_stability(5, BP_ERK8_PRINCE_DORMAND, &beta[0], &stages[0]) != 0);
 }
 
 static void test_auto(void)
@@ -304,13 +306,13 @@ static void test_rule(void)
 {
     printf("8. the auto rule on synthetic inputs\n");
     bp_method_estimate e;
-    /* undamped, few outputs, rtol 1e-10: erk 2.39 steps/rad x 1.6 x R + 2 x 21 outputs
-     * = 3.82 R + 42 against bdf 7.57 R: erk */
+    /* undamped, few outputs, rtol 1e-10: erk (Prince-Dormand) 1.25 steps/rad x R + 2 x 21
+     * outputs, at 1.73 BDF steps each (2.16 R + 73) against bdf 7.57 R: erk */
     bp_method_inputs und = {.omega_max_rad_s = 258.3, .active_rad = 258.3 * 20, .run_s = 20,
                             .rtol = 1e-10, .outputs = 21, .hcap_s = INFINITY, .erk_order = 8};
     CHECK("undamped, rtol 1e-10, 21 outputs: erk",
           bp_method_choose(&und, &e) == 0 && e.choice == BP_METHOD_ERK);
-    CHECK_REL("its erk steps = 2.39 R + 42", e.erk_steps, 2.39 * 258.3 * 20 + 42, 1e-12);
+    CHECK_REL("its erk steps = 1.25 R + 42", e.erk_steps, 1.25 * 258.3 * 20 + 42, 1e-12);
     CHECK_REL("its bdf steps = 7.57 R", e.bdf_steps, 7.57 * 258.3 * 20, 1e-12);
     /* damped: 100 active radians of 5000 rad/s x 5 s; erk is held by its stability limit
      * (w T / (0.9 x 2.365) = 11 700 steps), bdf needs ~ 6.9 x 100 x 0.3: bdf, stiff */
@@ -325,15 +327,22 @@ static void test_rule(void)
                             .rtol = 1e-8, .outputs = 2001, .hcap_s = INFINITY, .erk_order = 8};
     CHECK("3 slow modes, 2000 outputs: bdf",
           bp_method_choose(&out, &e) == 0 && e.choice == BP_METHOD_BDF);
-    /* auto's own pair: at rtol 1e-4 order 4 costs 1.82 x 5 = 9.1 per radian, order 8
-     * 1.27 x 13 = 16.5: order 4; at 1e-8 15.2 x 5 = 76 against 2.04 x 13 = 26.5: order 8 */
+    /* auto's own pair, in RHS evaluations per radian: at rtol 1e-8 order 8 costs
+     * 1.05 x 13 = 13.7, order 6 2.96 x 8 = 23.7, order 4 15.2 x 5 = 76: order 8 */
     bp_method_inputs au = und;
     au.erk_order = 0;
     au.outputs = 0;
-    au.rtol = 1e-4;
-    CHECK("auto's pair at rtol 1e-4: order 4", bp_method_choose(&au, &e) == 0 && e.erk_order == 4);
     au.rtol = 1e-8;
     CHECK("auto's pair at rtol 1e-8: order 8", bp_method_choose(&au, &e) == 0 && e.erk_order == 8);
+    /* a 1 ms cap (a delay) over 20 s holds every pair whose own step is longer: 20 000
+     * steps for order 8 (1.05 R = 5 420) and order 6 (2.96 R = 15 290), 78 500 for order 4
+     * (15.2 R): order 6 with 8 stages against 13; at rtol 1e-4 order 4 (1.82 R = 9 400)
+     * is held too, with 5 stages */
+    au.hcap_s = 1e-3;
+    CHECK("capped at 1 ms, rtol 1e-8: order 6",
+          bp_method_choose(&au, &e) == 0 && e.erk_order == 6 && fabs(e.erk_steps - 2e4) < 1);
+    au.rtol = 1e-4;
+    CHECK("capped at 1 ms, rtol 1e-4: order 4", bp_method_choose(&au, &e) == 0 && e.erk_order == 4);
     /* a step cap below both methods' own step: both take T / h_cap steps */
     bp_method_inputs cap = und;
     cap.hcap_s = 1e-4;

@@ -1,5 +1,6 @@
 #!/bin/sh
-# test_erk.sh - solver.method = erk / auto and solver.erk_order from the command line
+# test_erk.sh - solver.method = erk / auto, solver.erk_order and solver.erk_pair8 from the
+# command line
 # (docs/solvers.md): the stiffness warning (once, on stderr, with the estimate and the
 # advice), a refused order, what summary.json records, a sweep on erk with the worker's
 # solver recycling on and off.
@@ -32,6 +33,31 @@ for o in 4 6 8; do
     --set output.snapshots_s= -o "$tmp/o$o" >/dev/null 2>&1
   check $? "erk_order = $o runs"
 done
+
+echo "2b. solver.erk_pair8"
+"$BPSIM" run "$case" --set solver.method=erk --set solver.erk_pair8=dopri -o "$tmp/pd" \
+  >/dev/null 2>"$tmp/pd.err"
+[ $? = 2 ] && grep -q 'solver.erk_pair8 = dopri' "$tmp/pd.err" &&
+  grep -q 'allowed: prince-dormand | fehlberg' "$tmp/pd.err" && [ ! -e "$tmp/pd" ]
+check $? "an unknown pair refused (exit 2) naming key, value and the pairs, nothing written"
+for p in prince-dormand fehlberg; do
+  "$BPSIM" run "$case" --set solver.method=erk --set solver.erk_pair8=$p --set solver.t_end_s=1 \
+    --set output.snapshots_s= -o "$tmp/p$p" >/dev/null 2>"$tmp/p$p.err" &&
+    grep -q "\"erk_pair8\":[[:space:]]*\"$p\"" "$tmp/p$p/summary.json" && [ ! -s "$tmp/p$p.err" ]
+  check $? "erk_pair8 = $p runs, is echoed, warns of nothing"
+done
+! cmp -s "$tmp/pprince-dormand/history.csv" "$tmp/pfehlberg/history.csv"
+check $? "the two pairs are different integrators (their histories differ)"
+"$BPSIM" run "$case" --set solver.erk_pair8=fehlberg --set solver.t_end_s=1 \
+  --set output.snapshots_s= -o "$tmp/pbdf" >/dev/null 2>"$tmp/pbdf.err"
+grep -q 'solver.method = bdf: solver.erk_pair8 not used' "$tmp/pbdf.err" &&
+  ! grep -q '"erk_pair8":' "$tmp/pbdf/summary.json"
+check $? "bdf: erk_pair8 given is reported as not used and not echoed"
+"$BPSIM" run "$case" --set solver.method=erk --set solver.erk_order=4 \
+  --set solver.erk_pair8=fehlberg --set solver.t_end_s=1 --set output.snapshots_s= \
+  -o "$tmp/p4" >/dev/null 2>"$tmp/p4.err"
+grep -q 'solver.erk_order = 4: solver.erk_pair8 (the order-8 pair) not used' "$tmp/p4.err"
+check $? "erk at order 4: erk_pair8 given is reported as not used"
 
 echo "3. summary.json"
 grep -q '"method":[[:space:]]*"erk"' "$tmp/plain/summary.json" &&

@@ -53,6 +53,7 @@ static const char *const method_names[] = {"bdf", "adams", "exact", "erk", "auto
 static const char *const ls_names[] = {"auto", "dense", "klu", NULL};
 static const char *const erk_order_values[] = {"4", "6", "8", NULL};
 static const char *const errnorm_names[] = {"component", "response", NULL};
+static const char *const erk_pair8_names[] = {"prince-dormand", "fehlberg", NULL};
 static const char *const init_names[] = {"comoving", "rest", NULL};
 static const char *const cable_model_names[] = {"rigid", "spring", "distributed", NULL};
 static const char *const swing_names[] = {"prescribed", NULL};
@@ -193,8 +194,11 @@ static const key_def keys[] = {
      "ARKODE ERKStep: the non-stiff runs) | auto (erk or bdf per run from the estimated "
      "step counts, docs/solvers.md)"},
     {"solver", "erk_order", K_INT, F(erk_order), 0, RANGE(4, 8), erk_order_values, "-",
-     "order of the erk method's Runge-Kutta pair: 8 (Fehlberg 13-7-8), 6 (Verner 8-5-6) "
+     "order of the erk method's Runge-Kutta pair: 8 (solver.erk_pair8), 6 (Verner 8-5-6) "
      "or 4 (Zonneveld 5-3-4)"},
+    {"solver", "erk_pair8", K_ENUM, F(erk_pair8), 0, RANGE(0, 1), erk_pair8_names, "-",
+     "prince-dormand | fehlberg: the erk method's order-8 pair, Prince-Dormand RK8(7)13M "
+     "or ARKODE's Fehlberg 13-7-8 (docs/solvers.md)"},
     {"solver", "linear_solver", K_ENUM, F(linear_solver), 0, RANGE(0, 2), ls_names, "-",
      "auto | dense | klu (BDF's Newton systems; auto picks by size)"},
     {"solver", "rtol", K_DOUBLE, F(rtol), 0, RANGE(1e-14, 1.0), NULL, "-",
@@ -286,6 +290,7 @@ void bp_case_defaults(bp_case *c)
     c->linear_solver = BP_LS_AUTO;
     c->error_norm = BP_ERRNORM_COMPONENT;
     c->erk_order = 8;
+    c->erk_pair8 = BP_ERK8_PRINCE_DORMAND;
     c->rtol = 1e-8;
     c->atol = 1e-12;
     c->t_end_s = 20.0;
@@ -1526,6 +1531,7 @@ const char *bp_model_name(bp_model_type t) { return model_names[t]; }
 const char *bp_method_name(bp_method m) { return method_names[m]; }
 const char *bp_linsolver_name(bp_linsolver l) { return ls_names[l]; }
 const char *bp_error_norm_name(bp_error_norm e) { return errnorm_names[e]; }
+const char *bp_erk_pair8_name(bp_erk_pair8 p) { return erk_pair8_names[p]; }
 
 /* Markdown table cell: '|' must be escaped. */
 static void md_cell(FILE *out, const char *text)
@@ -1591,12 +1597,14 @@ void bp_case_print_keys(FILE *out, int markdown)
 
 /* The keys of the base motion that is not in use are not echoed (the summary of a sine
  * case is unchanged by the record and move keys, and a record case does not echo the
- * sine's parameters); nor is solver.erk_order unless the method is erk or auto. */
+ * sine's parameters); nor are solver.erk_order and erk_pair8 unless the method is erk or
+ * auto. */
 static int key_applies(const bp_case *c, const key_def *k)
 {
     /* the order of the erk pair means nothing to the other methods: echoed with erk and
      * auto only (the summaries of the other methods stay as they were) */
-    if (!strcmp(k->section, "solver") && !strcmp(k->key, "erk_order"))
+    if (!strcmp(k->section, "solver") &&
+        (!strcmp(k->key, "erk_order") || !strcmp(k->key, "erk_pair8")))
         return c->method == BP_METHOD_ERK || c->method == BP_METHOD_AUTO;
     if (strcmp(k->section, "base"))
         return 1;

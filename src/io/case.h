@@ -26,6 +26,8 @@ typedef enum { BP_LS_AUTO, BP_LS_DENSE, BP_LS_KLU } bp_linsolver;
 /* solver.error_norm: the integrators' standard per-component weights, or weights relative
  * to the size of the response (src/ode/errweight.h, docs/solvers.md) */
 typedef enum { BP_ERRNORM_COMPONENT, BP_ERRNORM_RESPONSE } bp_error_norm;
+/* solver.erk_pair8: the erk method's order-8 pair (src/ode/erktable.h, docs/solvers.md) */
+typedef enum { BP_ERK8_PRINCE_DORMAND, BP_ERK8_FEHLBERG } bp_erk_pair8;
 typedef enum { BP_INIT_COMOVING, BP_INIT_REST } bp_initial_state;
 typedef enum { BP_CABLE_RIGID, BP_CABLE_SPRING, BP_CABLE_DISTRIBUTED } bp_cable_model;
 typedef enum { BP_ANGLE_THETA, BP_ANGLE_PHI } bp_delayed_angle;
@@ -77,6 +79,7 @@ typedef struct bp_case_s {
     bp_linsolver linear_solver;
     bp_error_norm error_norm;
     int erk_order;                   /* ERK: 4, 6 or 8                                    */
+    bp_erk_pair8 erk_pair8;          /* ERK at order 8: Prince-Dormand or Fehlberg        */
     double rtol, atol, t_end_s, max_step_s;
     long max_steps;
     /* [output] */
@@ -185,6 +188,7 @@ const char *bp_model_name(bp_model_type t);
 const char *bp_method_name(bp_method m);
 const char *bp_linsolver_name(bp_linsolver l);
 const char *bp_error_norm_name(bp_error_norm e);
+const char *bp_erk_pair8_name(bp_erk_pair8 p);
 const char *bp_gravity_name(int gravity);
 
 #endif

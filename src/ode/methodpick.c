@@ -85,19 +85,21 @@ int bp_model_omega_max(bp_model *m, double t, const double *y, double *omega_rad
 #define W_REF_RAD_S 258.3
 static const double RTOL_LOG10[5] = {-4, -6, -8, -10, -12};
 static const double BDF_STEPS_PER_RAD[5] = {1.82, 3.61, 6.90, 7.57, 7.50};
-static const double ERK_STEPS_PER_RAD[3][5] = {
+static const double ERK_STEPS_PER_RAD[4][5] = {
     {1.82, 7.13, 15.2, 18.9, 18.8},      /* order 4 */
-    {2.83, 4.87, 6.54, 8.34, 8.30},      /* order 6 */
-    {1.27, 1.51, 2.04, 2.39, 2.37},      /* order 8 */
+    {1.13, 1.84, 2.96, 3.43, 3.41},      /* order 6 */
+    {0.60, 0.87, 1.27, 1.41, 1.41},      /* order 8, Fehlberg */
+    {0.44, 0.71, 1.05, 1.25, 1.27},      /* order 8, Prince-Dormand */
 };
 /* ERK lands on every output time: about two more steps each (the cut step and its
  * successor; 10513 -> 14542 steps for 2000 outputs) */
 #define ERK_STEPS_PER_OUTPUT 2.0
-/* Wall time of an order-8 ERK step over a BDF step of the same model, with the compiled
- * vector operations (nvfast.h): 1.29-2.04 measured on the linear (3-40 modes), delayed
- * and coupled cases (median 1.6; 2.0-2.8 with Debian's unoptimised ones); scaled by the
+/* Wall time of an order-8 ERK step (13 RHS evaluations: 12 new stages and the derivative
+ * at the new point, erktable.c) over a BDF step of the same model, with the compiled
+ * vector operations (nvfast.h): 1.6 (median of 1.29-2.04 on the linear, delayed and
+ * coupled cases) measured at 12 evaluations per step, times 13 / 12; scaled by the
  * stages for the other orders. */
-#define ERK8_STEP_COST_OVER_BDF 1.6
+#define ERK8_STEP_COST_OVER_BDF 1.73
 /* The exponent g of BDF's step count in w_max (steps ~ w_max^g): measured 0.61 from 10 to
  * 40 flexural modes (35 529 steps in 20 s at w_max = 258 rad/s, 56 070 in 5 s at 5299
  * rad/s, rtol 1e-8); g = q / (q + 1) with BDF's effective order q ~ 1.6 on oscillators. */
@@ -187,9 +189,9 @@ static int erk_estimate(const bp_method_inputs *in, int order, bp_method_estimat
 {
     int stages = 0;
     double beta = 0.0;
-    if (bp_solver_erk_stability(order, &beta, &stages))
+    if (bp_solver_erk_stability(order, in->erk_pair8, &beta, &stages))
         return -1;
-    int row = order == 4 ? 0 : order == 6 ? 1 : 2;
+    int row = order == 4 ? 0 : order == 6 ? 1 : in->erk_pair8 == BP_ERK8_FEHLBERG ? 2 : 3;
     double g = order / (order + 1.0);
     double acc = per_rad(ERK_STEPS_PER_RAD[row], in->rtol) * in->active_rad *
                  bp_method_excitation_scale(in->omega_max_rad_s, g);
@@ -216,12 +218,13 @@ int bp_method_choose(const bp_method_inputs *in, bp_method_estimate *e)
         if (erk_estimate(in, in->erk_order, e))
             return -1;
     } else {
-        /* auto's own pair: the cheaper of 8 and 4 (6, Verner 8-5-6, needs more steps
-         * than 8 at every tolerance of the table and was unstable on the delayed Fig. 8
-         * case at rtol 1e-4: docs/bench.md) */
-        bp_method_estimate e4;
-        if (erk_estimate(in, 8, e) || erk_estimate(in, 4, &e4))
+        /* auto's own pair: the cheapest of 8, 6 and 4 (6, with 8 stages, where a step cap
+         * holds the step: the delay models, docs/bench.md) */
+        bp_method_estimate e6, e4;
+        if (erk_estimate(in, 8, e) || erk_estimate(in, 6, &e6) || erk_estimate(in, 4, &e4))
             return -1;
+        if (e6.erk_cost < e->erk_cost)
+            *e = e6;
         if (e4.erk_cost < e->erk_cost)
             *e = e4;
         e->run_s = in->run_s;
@@ -247,7 +250,8 @@ int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e)
     bp_method_inputs in = {.run_s = c->t_end_s, .rtol = c->rtol,
                            .outputs = c->t_end_s / c->dt_s + c->n_snapshots,
                            .hcap_s = c->max_step_s > 0 ? c->max_step_s : INFINITY,
-                           .erk_order = c->method == BP_METHOD_AUTO ? 0 : c->erk_order};
+                           .erk_order = c->method == BP_METHOD_AUTO ? 0 : c->erk_order,
+                           .erk_pair8 = c->erk_pair8};
     if (bp_model_omega_max(m, 0.0, m->y0, &in.omega_max_rad_s))
         return -1;
     int ok = 0;

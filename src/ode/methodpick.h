@@ -33,7 +33,8 @@ typedef struct {
     double rtol;
     double outputs;           /* output and snapshot times the run lands on               */
     double hcap_s;            /* step cap: solver.max_step_s, the smallest delay (INFINITY) */
-    int erk_order;            /* 4, 6 or 8: the pair erk runs; 0: auto picks 8 or 4       */
+    int erk_order;            /* 4, 6 or 8: the pair erk runs; 0: auto picks 8, 6 or 4    */
+    bp_erk_pair8 erk_pair8;   /* the order-8 pair (solver.erk_pair8)                      */
 } bp_method_inputs;
 
 /* The estimate and the choice from the inputs alone (the one rule; methodpick.c has its

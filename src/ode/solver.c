@@ -21,6 +21,7 @@ const bp_step_type *bp_step_type_for(bp_method method)
 bp_solver_opts bp_solver_opts_from_case(const bp_case *c)
 {
     bp_solver_opts o = {.method = c->method, .erk_order = c->erk_order,
+                        .erk_pair8 = c->erk_pair8,
                         .linear_solver = c->linear_solver, .rtol = c->rtol, .atol = c->atol,
                         .error_norm = c->error_norm,
                         .max_steps = c->max_steps, .max_step_s = c->max_step_s};

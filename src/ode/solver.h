@@ -28,6 +28,7 @@ typedef struct {
 typedef struct {
     bp_method method;              /* BDF, ADAMS or ERK (EXACT and AUTO never reach it) */
     int erk_order;                 /* ERK: 4, 6 or 8 (solver.erk_order)             */
+    bp_erk_pair8 erk_pair8;        /* ERK at order 8: the pair (solver.erk_pair8)   */
     double omega_max_rad_s;        /* ERK: highest frequency of the system; the step is
                                       kept inside the pair's stability limit on the
                                       imaginary axis, beta / omega (0: no limit)       */
@@ -87,10 +88,11 @@ void bp_solver_free(bp_solver *s);
 /* 1 when the solver's dense output is of lower order than its steps, so a driver that
  * wants full accuracy at its output times must stop there (ERK); 0 for CVODE. */
 int bp_solver_lands_on_outputs(const bp_solver *s);
-/* The order-`order` ERK pair (4, 6, 8): its stage count and its stability limit on the
- * imaginary axis, beta = the largest h w for which the undamped oscillation y' = i w y
- * does not grow (computed from the Butcher table).  Returns 0 or -1 (no such order). */
-int bp_solver_erk_stability(int order, double *beta, int *stages);
+/* The order-`order` ERK pair (4, 6, 8; at 8 the pair pair8): its stage count and its
+ * stability limit on the imaginary axis, beta = the largest h w for which the undamped
+ * oscillation y' = i w y does not grow (bp_erk_beta, erktable.h).  Returns 0 or -1 (no
+ * such order or pair). */
+int bp_solver_erk_stability(int order, bp_erk_pair8 pair8, double *beta, int *stages);
 /* "cvode" or "erk". */
 const char *bp_solver_type_name(const bp_solver *s);
 

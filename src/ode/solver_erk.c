@@ -1,7 +1,7 @@
 /* solver_erk.c - the ERK step type of the solver layer (steptype.h, solver.h): ARKODE's
- * explicit Runge-Kutta stepper ERKStep with an embedded pair of order 8 (Fehlberg
- * 13-7-8), 6 (Verner 8-5-6) or 4 (Zonneveld 5-3-4), for the non-stiff runs
- * (docs/solvers.md).
+ * explicit Runge-Kutta stepper ERKStep with an embedded pair of order 8 (Prince-Dormand
+ * 8(7)13M or Fehlberg 13-7-8), 6 (Verner 8-5-6) or 4 (Zonneveld 5-3-4), erktable.h, for
+ * the non-stiff runs (docs/solvers.md).
  *
  * The systems bpsim integrates are undamped oscillators: BDF (order <= 5, not stable
  * near the imaginary axis) needs tens of steps per period of the highest mode at the
@@ -12,13 +12,13 @@
  * values and slopes, as with CVODE. */
 #include "ode/steptype.h"
 
+#include "ode/erktable.h"
 #include "ode/errweight.h"
 #include "ode/nvfast.h"
 #include "ode/sunutil.h"
 
 #include <arkode/arkode.h>
 #include <arkode/arkode_erkstep.h>
-#include <complex.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -40,6 +40,7 @@ typedef struct {
     N_Vector y;
     bp_ode ode;
     int order;
+    bp_erk_pair8 pair8;            /* the order-8 pair (erktable.h)                     */
     double h_stab_s;               /* stability limit of the step (INFINITY: none)     */
     double stop_s;                 /* the stop time the driver set (INFINITY: none)    */
     bp_solver_stats acc;           /* statistics of finished segments (before re-inits) */
@@ -48,18 +49,6 @@ typedef struct {
     bp_errweight *ew;              /* error_norm = response (NULL: ARKODE's own weights);
                                       its maxima survive ERKStepReInit within a run      */
 } erk_solver;
-
-/* The built-in table of each order: the 8th-order pair is the only one ARKODE 6.4 ships;
- * at 6 and 4 the pair with the fewest stages. */
-static int table_of(int order, ARKODE_ERKTableID *id)
-{
-    switch (order) {
-    case 8: *id = ARKODE_FEHLBERG_13_7_8; return 0;
-    case 6: *id = ARKODE_VERNER_8_5_6; return 0;
-    case 4: *id = ARKODE_ZONNEVELD_5_3_4; return 0;
-    default: return -1;
-    }
-}
 
 static void flag_name(int flag, char *buf, size_t len)
 {
@@ -120,21 +109,30 @@ static int set_tolerances(erk_solver *s, const bp_solver_opts *o, char *err, siz
                       err, errlen);
 }
 
-/* Tolerances, limits and the table: set at creation and again when recycled. */
-static int set_options(erk_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
+/* The pair of o (erktable.h) into ERKStep, which copies it, and its stability limit
+ * beta / omega_max into s->h_stab_s (INFINITY without omega_max). */
+static int set_table(erk_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
 {
-    ARKODE_ERKTableID id;
-    if (table_of(o->erk_order, &id)) {
-        snprintf(err, errlen, "solver.erk_order = %d: allowed 4, 6 or 8", o->erk_order);
+    ARKodeButcherTable B = NULL;
+    if (bp_erk_table_create(o->erk_order, o->erk_pair8, &B)) {
+        if (err)
+            snprintf(err, errlen, "solver.erk_order = %d: allowed 4, 6 or 8 (and at 8 "
+                     "solver.erk_pair8 = prince-dormand | fehlberg)", o->erk_order);
         return -1;
     }
     s->order = o->erk_order;
-    double beta = 0.0;
-    int stages = 0, rc;
-    s->h_stab_s = INFINITY;
-    if (o->omega_max_rad_s > 0.0 && bp_solver_erk_stability(o->erk_order, &beta, &stages) == 0)
-        s->h_stab_s = beta / o->omega_max_rad_s;
-    if ((rc = check_flag(ERKStepSetTableNum(s->ark, id), "ERKStepSetTableNum", err, errlen)) ||
+    s->pair8 = o->erk_pair8;
+    s->h_stab_s = o->omega_max_rad_s > 0.0 ? bp_erk_beta(B) / o->omega_max_rad_s : INFINITY;
+    int rc = check_flag(ERKStepSetTable(s->ark, B), "ERKStepSetTable", err, errlen);
+    ARKodeButcherTable_Free(B);
+    return rc;
+}
+
+/* Tolerances, limits and the table: set at creation and again when recycled. */
+static int set_options(erk_solver *s, const bp_solver_opts *o, char *err, size_t errlen)
+{
+    int rc;
+    if ((rc = set_table(s, o, err, errlen)) ||
         (rc = set_tolerances(s, o, err, errlen)) ||
         (rc = check_flag(ERKStepSetMaxNumSteps(s->ark, o->max_steps), "ERKStepSetMaxNumSteps",
                          err, errlen)) ||
@@ -339,7 +337,7 @@ static int erk_recycle(void *impl, const bp_ode *ode, const bp_solver_opts *o, d
                        const double *y0)
 {
     erk_solver *s = impl;
-    if (s->ode.n != ode->n || s->order != o->erk_order)
+    if (s->ode.n != ode->n || s->order != o->erk_order || s->pair8 != o->erk_pair8)
         return 1;
     s->ode = *ode;
     s->stop_s = INFINITY;
@@ -367,37 +365,12 @@ const bp_step_type bp_step_erk = {
     .destroy = erk_free,
 };
 
-/* |R(iy)| of the stability function R(z) = 1 + z b^T (I - zA)^-1 1 of table B (A strictly
- * lower triangular: the stages in order). */
-static double amplification(ARKodeButcherTable B, double y)
+int bp_solver_erk_stability(int order, bp_erk_pair8 pair8, double *beta, int *stages)
 {
-    double complex z = I * y, k[32], sum = 0.0;
-    for (int i = 0; i < B->stages; ++i) {
-        double complex a = 0.0;
-        for (int j = 0; j < i; ++j)
-            a += B->A[i][j] * k[j];
-        k[i] = 1.0 + z * a;
-        sum += B->b[i] * k[i];
-    }
-    return cabs(1.0 + z * sum);
-}
-
-int bp_solver_erk_stability(int order, double *beta, int *stages)
-{
-    ARKODE_ERKTableID id;
-    if (table_of(order, &id))
+    ARKodeButcherTable B = NULL;
+    if (bp_erk_table_create(order, pair8, &B))
         return -1;
-    ARKodeButcherTable B = ARKodeButcherTable_LoadERK(id);
-    if (!B || B->stages > 32) {
-        ARKodeButcherTable_Free(B);
-        return -1;
-    }
-    /* the first y where the undamped oscillation y' = i w y would grow: |R(iy)| > 1
-     * (beyond round-off of the order-q agreement with e^iy near 0) */
-    double y = 0.0, dy = 1e-3;
-    while (y < 20.0 && amplification(B, y + dy) <= 1.0 + 1e-12)
-        y += dy;
-    *beta = y;
+    *beta = bp_erk_beta(B);
     *stages = B->stages;
     ARKodeButcherTable_Free(B);
     return 0;

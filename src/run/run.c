@@ -323,7 +323,7 @@ static bp_solver_opts run_solver_opts(const bp_case *c, bp_model *m)
             opts.omega_max_rad_s = me.omega_max_rad_s;
             if (c->method == BP_METHOD_AUTO) {
                 opts.method = me.choice;
-                opts.erk_order = me.erk_order;      /* auto's pair: 8 or 4 */
+                opts.erk_order = me.erk_order;      /* auto's pair: 8, 6 or 4 */
             }
             else if (me.stiff)
                 bp_method_warn_stiff(&me);
@@ -425,7 +425,8 @@ static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
 /* Solver keys the case gives (file or --set; a default is never reported) that the
  * method it runs does not read: the closed form (solver.method = exact, docs/solvers.md)
  * takes no tolerance, error norm, linear solver or Runge-Kutta pair; the order of the
- * pair means nothing to bdf and adams; adams (fixed-point iteration) and erk solve no
+ * pair and the order-8 pair mean nothing to bdf and adams, the order-8 pair nothing to
+ * erk at order 4 or 6; adams (fixed-point iteration) and erk solve no
  * Newton system.  base.record_pad_s only sets the end of a run that does not give
  * solver.t_end_s.  solver.rtol and solver.atol under exact are not reported yet: the
  * shipped cases/stiffness-sweep.ini gives them for its documented
@@ -436,6 +437,7 @@ static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
     struct { int unused; const char *key; } k[] = {
         {exact, "error_norm"},
         {c->method != BP_METHOD_ERK && c->method != BP_METHOD_AUTO, "erk_order"},
+        {c->method != BP_METHOD_ERK && c->method != BP_METHOD_AUTO, "erk_pair8"},
         {c->method != BP_METHOD_BDF && c->method != BP_METHOD_AUTO, "linear_solver"},
         {exact, "rtol"}, {exact, "atol"}, {exact, "max_steps"}, {exact, "max_step_s"}};
     char buf[sizeof r->warnings[0]];
@@ -448,6 +450,12 @@ static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
         char w[sizeof r->warnings[0]];
         snprintf(w, sizeof w, "solver.method = %s: %.300s not used",
                  bp_method_name(c->method), buf);
+        add_warning(r, w);
+    }
+    if (c->method == BP_METHOD_ERK && c->erk_order != 8 && bp_case_given(c, "solver", "erk_pair8")) {
+        char w[sizeof r->warnings[0]];
+        snprintf(w, sizeof w, "solver.erk_order = %d: solver.erk_pair8 (the order-8 pair) not "
+                 "used", c->erk_order);
         add_warning(r, w);
     }
     if (c->motion == BP_BASE_RECORD && c->t_end_given && bp_case_given(c, "base", "record_pad_s"))
