@@ -101,6 +101,14 @@ no_outputs "$tmp/huge" && ok "overflowing RHS: no output" || bad "overflowing RH
 run_expect 3 "CV_TOO_MUCH_WORK" -- "$BPSIM" run "$good" --set model.type=delayed \
   --set model.delay_s=0.001 --set solver.max_steps=3 -o "$tmp/fail-delayed"
 regression "delayed model, max_steps = 3: exit 3 with CV_TOO_MUCH_WORK (got exit $rc)" $?
+# ... and on erk it names ERKStep's flag, not CVODE's
+if run_expect 3 "ERKStep failed with ARK_TOO_MUCH_WORK at t = " -- "$BPSIM" run "$good" \
+     --set model.type=delayed --set model.delay_s=0.001 --set solver.method=erk \
+     --set solver.max_steps=3 -o "$tmp/fail-delayed-erk" &&
+   grep -qF "solver.max_steps" "$tmp/err" && ! grep -qF "CVODE" "$tmp/err"; then
+  ok "delayed model on erk, max_steps = 3: exit 3, ERKStep's flag, the key, no CVODE"
+else bad "delayed model on erk, max_steps = 3: exit $rc: $(head -c 300 "$tmp/err")"; fi
+no_outputs "$tmp/fail-delayed-erk" && ok "delayed on erk: no output" || bad "delayed on erk left output"
 
 echo "# tolerances"
 expect 2 "solver.rtol = 1e-15: out of range (allowed: [1e-14, 1])" "rtol below the floor" -- \

@@ -426,17 +426,25 @@ static int advance_one(dde_run *R, double *t)
         bp_history_set_left_after(R->d->hist, isfinite(R->dmin) ? *t - R->dmin : INFINITY);
     if ((rc = bp_solver_advance(R->s, stop, 1, &tn, R->y, R->err, R->errlen)))
         return rc;
+    int erk = R->opts.method == BP_METHOD_ERK;
     if (!(tn > *t))
-        return fail(R->err, R->errlen, "bp_dde: CVODE made no progress", *t);
+        return fail(R->err, R->errlen, erk ? "bp_dde: ERKStep made no progress"
+                                           : "bp_dde: CVODE made no progress", *t);
     R->stats.steps++;
-    /* one-step mode never meets CVODE's per-call step limit: apply max_steps here, per
-     * output interval, with the same message as the CV_NORMAL path */
+    /* one-step mode never meets the integrators' per-call step limit: apply max_steps
+     * here, per output interval, with the message of their normal mode (CVODE's flag, or
+     * ERKStep's with the hint the erk step type gives, solver_erk.c) */
     if (++R->steps_since_out > R->opts.max_steps) {
         if (R->err)
-            snprintf(R->err, R->errlen, "CVODE failed with CV_TOO_MUCH_WORK at t = %.9g s "
+            snprintf(R->err, R->errlen, "%s at t = %.9g s "
                      "(more than solver.max_steps = %ld steps since the last output); "
                      "hint: raise solver.max_steps, add modal damping "
-                     "(beam.damping_ratio), or use fewer modes", tn, R->opts.max_steps);
+                     "(beam.damping_ratio), or use fewer modes%s",
+                     erk ? "ERKStep failed with ARK_TOO_MUCH_WORK"
+                         : "CVODE failed with CV_TOO_MUCH_WORK",
+                     tn, R->opts.max_steps,
+                     erk ? "; a stiff case (bpsim warns on stderr) runs faster with "
+                           "solver.method = bdf" : "");
         return -1;
     }
     R->stats.max_step_s = fmax(R->stats.max_step_s, tn - *t);
