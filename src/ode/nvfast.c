@@ -370,6 +370,21 @@ __attribute__((noinline, cold)) static void lc_fix(const lc_terms *t, sunindexty
             a[k] = lc_full(t, j + k);
 }
 
+/* a0 ... a7 as dst[0..15] */
+__attribute__((always_inline)) static inline void st16(double *dst, v2d a0, v2d a1, v2d a2,
+                                                       v2d a3, v2d a4, v2d a5, v2d a6,
+                                                       v2d a7)
+{
+    st2(dst, a0);
+    st2(dst + 2, a1);
+    st2(dst + 4, a2);
+    st2(dst + 6, a3);
+    st2(dst + 8, a4);
+    st2(dst + 10, a5);
+    st2(dst + 12, a6);
+    st2(dst + 14, a7);
+}
+
 /* lc_fix, then a0 ... a7 as dst[0..15] (out of line: the callers' accumulators stay in
  * registers) */
 __attribute__((noinline, cold)) static void lc_store_fixed(const lc_terms *t, sunindextype j,
@@ -378,14 +393,7 @@ __attribute__((noinline, cold)) static void lc_store_fixed(const lc_terms *t, su
                                                            v2d a6, v2d a7)
 {
     double a[16];
-    st2(a, a0);
-    st2(a + 2, a1);
-    st2(a + 4, a2);
-    st2(a + 6, a3);
-    st2(a + 8, a4);
-    st2(a + 10, a5);
-    st2(a + 12, a6);
-    st2(a + 14, a7);
+    st16(a, a0, a1, a2, a3, a4, a5, a6, a7);
     lc_fix(t, j, a, 16);
     memcpy(dst, a, sizeof a);
 }
@@ -429,14 +437,7 @@ __attribute__((always_inline)) static inline void lc_block16(const lc_terms *t,
         lc_store_fixed(t, j, dst, a0, a1, a2, a3, a4, a5, a6, a7);
         return;
     }
-    st2(dst, a0);
-    st2(dst + 2, a1);
-    st2(dst + 4, a2);
-    st2(dst + 6, a3);
-    st2(dst + 8, a4);
-    st2(dst + 10, a5);
-    st2(dst + 12, a6);
-    st2(dst + 14, a7);
+    st16(dst, a0, a1, a2, a3, a4, a5, a6, a7);
 }
 
 /* A vector shorter than 16: the sums accumulated in memory, one pass over the terms. */
