@@ -13,7 +13,7 @@
  * 5. The highest frequency from the Jacobian (power iteration on J^2) against the modal
  *    frequencies; the stability limit on the imaginary axis of each pair.
  * 6. auto: the run equals the explicit run of the method the rule chose, and a damped
- *    many-mode case (the stiff case) goes to bdf.
+ *    many-mode case (damping ratio 0.2, the stiff case: bdf 2.7x faster) goes to bdf.
  * 7. A recycled ERK solver (sweep workers) gives the same rows as a new one.
  * 8. The auto rule (bp_method_choose) on synthetic inputs whose answer follows from its
  *    tables by hand: erk, bdf, stiff, auto's own pair 4 or 8, the step cap.
@@ -219,7 +219,7 @@ static void test_auto(void)
     struct { const char *name; double zeta; int modes; double rtol, dt, t_end; } v[] = {
         {"paper, 1 output/s, rtol 1e-10", 0.0, 10, 1e-10, 1.0, 20.0},
         {"paper, 0.01 s outputs, rtol 1e-8", 0.0, 10, 1e-8, 0.01, 20.0},
-        {"40 modes, damping 0.05 (stiff)", 0.05, 40, 1e-8, 0.01, 2.0}};
+        {"40 modes, damping 0.2 (stiff)", 0.2, 40, 1e-8, 0.01, 2.0}};
     for (int k = 0; k < 3; ++k) {
         bp_case c = bp_test_paper_case(BP_MODEL_LINEAR, 0.01);
         c.damping_ratio = v[k].zeta;
@@ -322,6 +322,18 @@ static void test_rule(void)
           bp_method_choose(&st, &e) == 0 && e.choice == BP_METHOD_BDF && e.stiff);
     CHECK("its erk count is the stability bound",
           e.erk_stab_steps > e.erk_acc_steps && e.erk_steps >= e.erk_stab_steps);
+    /* a damped run in pieces: 5000 rad/s active for 0.1 s, then 100 rad/s for 4.9 s; each
+     * piece weighted by its own excitation factor, (5000 / 258.3)^(0.61 - 1) for the
+     * first, 1 for the second (below the reference): bdf 6.90 x (500 x that + 490) */
+    const double pw[2] = {5000.0, 100.0}, ps[2] = {0.1, 4.9};
+    bp_method_inputs pc = st;
+    pc.active_rad = 5000.0 * 0.1 + 100.0 * 4.9;
+    pc.piece_omega_rad_s = pw;
+    pc.piece_s = ps;
+    pc.n_pieces = 2;
+    CHECK("pieces: estimate made", bp_method_choose(&pc, &e) == 0);
+    CHECK_REL("pieces: bdf steps = 6.90 (500 (5000 / 258.3)^-0.39 + 490)", e.bdf_steps,
+              6.90 * (500.0 * pow(5000.0 / 258.3, 0.61 - 1.0) + 490.0), 1e-12);
     /* many outputs: 2000 output landings (4000 steps) against bdf's 6.9 x 160 rad: bdf */
     bp_method_inputs out = {.omega_max_rad_s = 8.0, .active_rad = 160, .run_s = 20,
                             .rtol = 1e-8, .outputs = 2001, .hcap_s = INFINITY, .erk_order = 8};

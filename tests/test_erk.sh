@@ -7,8 +7,8 @@
 . "$(dirname "$0")/lib.sh"
 case=cases/paper.ini
 
-echo "1. the stiffness warning: 40 flexural modes, damping ratio 0.05, on erk"
-"$BPSIM" run "$case" --set model.flex_modes=40 --set beam.damping_ratio=0.05 \
+echo "1. the stiffness warning: 40 flexural modes, damping ratio 0.2, on erk"
+"$BPSIM" run "$case" --set model.flex_modes=40 --set beam.damping_ratio=0.2 \
   --set solver.method=erk --set solver.t_end_s=3 --set output.snapshots_s= \
   -o "$tmp/stiff" >"$tmp/stiff.out" 2>"$tmp/stiff.err"
 check $? "the stiff case runs (exit 0): erk does not refuse it"
@@ -17,6 +17,11 @@ check $? "warned exactly once"
 grep -q 'highest modal frequency [0-9.e+]* rad/s x run length 3 s' "$tmp/stiff.err" &&
   grep -q 'expect about' "$tmp/stiff.err" && grep -q 'solver.method = bdf is the method' "$tmp/stiff.err"
 check $? "the warning gives w_max x run length, the expected steps, and names bdf"
+"$BPSIM" run "$case" --set model.flex_modes=40 --set beam.damping_ratio=0.05 \
+  --set solver.method=erk --set solver.t_end_s=3 --set output.snapshots_s= \
+  -o "$tmp/light" >/dev/null 2>"$tmp/light.err"
+[ $? = 0 ] && ! grep -q stiff "$tmp/light.err"
+check $? "damping ratio 0.05 (erk the faster there, 50 against 69 ms): no warning"
 "$BPSIM" run "$case" --set solver.method=erk --set solver.t_end_s=1 --set output.snapshots_s= \
   -o "$tmp/plain" >/dev/null 2>"$tmp/plain.err"
 [ $? = 0 ] && ! grep -q stiff "$tmp/plain.err"

@@ -100,6 +100,12 @@ static const double ERK_STEPS_PER_RAD[4][5] = {
  * coupled cases) measured at 12 evaluations per step, times 13 / 12; scaled by the
  * stages for the other orders. */
 #define ERK8_STEP_COST_OVER_BDF 1.73
+/* The warning's margin: erk's estimated cost over bdf's above which a case is called stiff
+ * for erk.  On the 40-mode paper case the estimates give 1.41 at damping ratio 0.05 over
+ * 3 s, where erk is the faster (50 against 69 ms), and 1.88 over 2 s, 3.8 over 3 s and
+ * 8.5 over 3 s at 0.2, 0.2 and 0.5, where bdf is (13 against 34 ms, 12 against 33 ms,
+ * 9 against 35 ms). */
+#define STIFF_COST_MARGIN 1.5
 /* The exponent g of BDF's step count in w_max (steps ~ w_max^g): measured 0.61 from 10 to
  * 40 flexural modes (35 529 steps in 20 s at w_max = 258 rad/s, 56 070 in 5 s at 5299
  * rad/s, rtol 1e-8); g = q / (q + 1) with BDF's effective order q ~ 1.6 on oscillators. */
@@ -150,8 +156,11 @@ static int by_omega_desc(const void *a, const void *b)
  * frequency still above the tolerance.  A mode of damping ratio zeta decays below rtol
  * after ln(1/rtol) / (zeta w) (docs/solvers.md); an undamped one stays all run.  The
  * states without modal frequencies (the coupled model's mass and chain) count with the
- * Jacobian's w_max for the whole run. */
-static double active_radians(const bp_case *c, const bp_model *m, double omega_jac, int *ok)
+ * Jacobian's w_max for the whole run.  The pieces of the integral, (frequency, seconds
+ * it is the highest active one), go to in->piece_* (malloc'ed; the caller frees
+ * in->piece_omega_rad_s, which holds both). */
+static double active_radians(const bp_case *c, const bp_model *m, double omega_jac,
+                             bp_method_inputs *in, int *ok)
 {
     double zeta[BP_BLK_COUNT] = {c->damping_ratio, c->cable_damping_ratio,
                                  c->axial_damping_ratio, 0.0, 0.0};
@@ -174,14 +183,36 @@ static double active_radians(const bp_case *c, const bp_model *m, double omega_j
     if (m->layout.len[BP_BLK_MASS] + m->layout.len[BP_BLK_CHAIN] > 0 || k == 0)
         sp[k++] = (mode_span){omega_jac, T};
     qsort(sp, (size_t)k, sizeof *sp, by_omega_desc);
+    double *pieces = malloc(2 * (size_t)k * sizeof *pieces);
+    *ok = pieces != NULL;
     double rad = 0.0, covered = 0.0;
-    for (int i = 0; i < k; ++i)
+    int np = 0;
+    for (int i = 0; pieces && i < k; ++i)
         if (sp[i].active_s > covered) {
             rad += sp[i].omega * (sp[i].active_s - covered);
+            pieces[np] = sp[i].omega;
+            pieces[k + np++] = sp[i].active_s - covered;
             covered = sp[i].active_s;
         }
     free(sp);
+    in->piece_omega_rad_s = pieces;
+    in->piece_s = pieces ? pieces + k : NULL;
+    in->n_pieces = np;
     return rad;
+}
+
+/* The active radians weighted by the excitation of their own frequency, for a method whose
+ * steps grow as w^g (bp_method_excitation_scale): a damped run's late radians belong to
+ * its low modes, which are excited in full, not like its top mode. */
+static double resolved_radians(const bp_method_inputs *in, double g)
+{
+    if (in->n_pieces <= 0)
+        return in->active_rad * bp_method_excitation_scale(in->omega_max_rad_s, g);
+    double r = 0.0;
+    for (int k = 0; k < in->n_pieces; ++k)
+        r += in->piece_omega_rad_s[k] * in->piece_s[k] *
+             bp_method_excitation_scale(in->piece_omega_rad_s[k], g);
+    return r;
 }
 
 /* The ERK estimate of one pair (order 4, 6 or 8) into e; -1 for an unknown order. */
@@ -193,8 +224,7 @@ static int erk_estimate(const bp_method_inputs *in, int order, bp_method_estimat
         return -1;
     int row = order == 4 ? 0 : order == 6 ? 1 : in->erk_pair8 == BP_ERK8_FEHLBERG ? 2 : 3;
     double g = order / (order + 1.0);
-    double acc = per_rad(ERK_STEPS_PER_RAD[row], in->rtol) * in->active_rad *
-                 bp_method_excitation_scale(in->omega_max_rad_s, g);
+    double acc = per_rad(ERK_STEPS_PER_RAD[row], in->rtol) * resolved_radians(in, g);
     /* every mode, damped or not, must stay inside the stability region all run */
     double stab = in->omega_max_rad_s * in->run_s / (0.9 * beta);
     double capped = isfinite(in->hcap_s) ? in->run_s / in->hcap_s : 0.0;
@@ -232,14 +262,17 @@ int bp_method_choose(const bp_method_inputs *in, bp_method_estimate *e)
         e->active_rad = in->active_rad;
     }
     double capped = isfinite(in->hcap_s) ? in->run_s / in->hcap_s : 0.0;
-    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, in->rtol) * in->active_rad *
-                            bp_method_excitation_scale(in->omega_max_rad_s,
-                                                       BDF_WMAX_EXPONENT),
+    e->bdf_steps = fmax(per_rad(BDF_STEPS_PER_RAD, in->rtol) *
+                            resolved_radians(in, BDF_WMAX_EXPONENT),
                         capped);
     e->bdf_cost = e->bdf_steps;   /* cost in BDF-step units */
     e->choice = e->erk_cost < e->bdf_cost ? BP_METHOD_ERK : BP_METHOD_BDF;
     /* stiff: the explicit method is held by its stability limit, not by the accuracy */
-    e->stiff = e->choice == BP_METHOD_BDF && e->erk_stab_steps > e->erk_acc_steps;
+    /* stiff: the explicit method is held by its stability limit, not by the accuracy, and
+     * clearly the dearer (by STIFF_COST_MARGIN: on damped cases both estimates are low, by
+     * factors of 2-8, docs/bench.md) */
+    e->stiff = e->choice == BP_METHOD_BDF && e->erk_stab_steps > e->erk_acc_steps &&
+               e->erk_cost > STIFF_COST_MARGIN * e->bdf_cost;
     return 0;
 }
 
@@ -255,14 +288,18 @@ int bp_method_estimate_run(const bp_case *c, bp_model *m, bp_method_estimate *e)
     if (bp_model_omega_max(m, 0.0, m->y0, &in.omega_max_rad_s))
         return -1;
     int ok = 0;
-    in.active_rad = active_radians(c, m, in.omega_max_rad_s, &ok);
-    if (!ok)
+    in.active_rad = active_radians(c, m, in.omega_max_rad_s, &in, &ok);
+    if (!ok) {
+        free((double *)in.piece_omega_rad_s);
         return -1;
+    }
     /* both methods are capped at solver.max_step_s and at the smallest delay (dde.c) */
     for (int i = 0; m->delay && i < m->delay->n_delays; ++i)
         if (m->delay->delays_s[i] > 0)
             in.hcap_s = fmin(in.hcap_s, m->delay->delays_s[i]);
-    return bp_method_choose(&in, e);
+    int rc = bp_method_choose(&in, e);
+    free((double *)in.piece_omega_rad_s);
+    return rc;
 }
 
 void bp_method_warn_stiff(const bp_method_estimate *e)

@@ -20,8 +20,9 @@ typedef struct {
     double bdf_steps;         /* expected steps: accuracy on active_rad                   */
     double erk_cost, bdf_cost;/* expected work, in units of one BDF step                  */
     bp_method choice;         /* BP_METHOD_ERK or BP_METHOD_BDF                           */
-    int stiff;                /* 1: bdf chosen and erk held by its stability limit rather
-                                 than by the tolerance (erk warns)                       */
+    int stiff;                /* 1: bdf chosen, erk held by its stability limit rather
+                                 than by the tolerance, and erk's cost over 1.5x bdf's
+                                 (erk warns)                                              */
 } bp_method_estimate;
 
 /* What the rule needs to know of a run (bp_method_estimate_run fills it from the case and
@@ -35,6 +36,11 @@ typedef struct {
     double hcap_s;            /* step cap: solver.max_step_s, the smallest delay (INFINITY) */
     int erk_order;            /* 4, 6 or 8: the pair erk runs; 0: auto picks 8, 6 or 4    */
     bp_erk_pair8 erk_pair8;   /* the order-8 pair (solver.erk_pair8)                      */
+    /* the pieces of active_rad (n_pieces = 0: all of it at omega_max_rad_s): the frequency
+     * piece_omega_rad_s[k] is the highest one still active for piece_s[k] seconds; each
+     * piece is weighted by the excitation of its own frequency (methodpick.c) */
+    const double *piece_omega_rad_s, *piece_s;
+    int n_pieces;
 } bp_method_inputs;
 
 /* The estimate and the choice from the inputs alone (the one rule; methodpick.c has its
