@@ -97,8 +97,8 @@ static int is_fsal(ARKodeButcherTable B)
  * within 1e-10) as "first same as last" and copies the last stage's derivative into the
  * next step's first stage and the dense output's end slope, also when the last stage is
  * not the solution (Fehlberg 13-7-8, Verner 8-5-6, Prince-Dormand: their last row of A
- * is not b).  Every step then starts from a wrong slope: measured order 6.9, 3.2 and 5.4
- * instead of 8, 6 and 8 (tests/test_erktable.c).  Moving c_s to 1 - 2e-10, past that
+ * is not b).  Every step then starts from a wrong slope: measured order 6.9, 1.6 and 5.4
+ * instead of 8, 6 and 8 (tests/test_erktable.c, Kepler's problem at eccentricity 0.6).  Moving c_s to 1 - 2e-10, past that
  * test, makes ARKODE evaluate f at (t_n+1, y_n+1) (one more evaluation per step, the
  * correct count); the last stage's time moves by 2e-10 h, which changes the step by
  * about b_s 2e-10 h^2 |df/dt|, far below round-off for the steps bpsim takes
