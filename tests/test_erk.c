@@ -25,6 +25,7 @@
 #include <string.h>
 
 #include "io/case.h"
+#include "ode/erktable.h"
 #include "ode/methodpick.h"
 #include "models/model.h"
 #include "run/run.h"
@@ -199,7 +200,7 @@ static void test_frequency_and_stability(void)
     int stages[3], orders[3] = {4, 6, 8};
     for (int k = 0; k < 3; ++k) {
         CHECK("stability limit computed",
-              bp_solver_erk_stability(orders[k], BP_ERK8_PRINCE_DORMAND, &beta[k], &stages[k]) == 0);
+              bp_erk_pair_limit(orders[k], BP_ERK8_PRINCE_DORMAND, &beta[k], &stages[k]) == 0);
         printf("     order %d: %d stages, |R(i y)| <= 1 up to y = %.3f\n", orders[k], stages[k],
                beta[k]);
     }
@@ -209,7 +210,7 @@ static void test_frequency_and_stability(void)
     CHECK("0 < beta < stages for every pair", beta[0] > 0 && beta[0] < stages[0] &&
           beta[1] > 0 && beta[1] < stages[1] && beta[2] > 0 && beta[2] < stages[2]);
     CHECK("stage counts 5, 8, 13", stages[0] == 5 && stages[1] == 8 && stages[2] == 13);
-    CHECK("no order 5", bp_solver_erk_stability(5, BP_ERK8_PRINCE_DORMAND, &beta[0], &stages[0]) != 0);
+    CHECK("no order 5", bp_erk_pair_limit(5, BP_ERK8_PRINCE_DORMAND, &beta[0], &stages[0]) != 0);
 }
 
 static void test_auto(void)

@@ -14,7 +14,8 @@
  * 3. The stability limit: Fehlberg's, Verner's and Zonneveld's are where |R(iy)| first
  *    exceeds 1 (as scanned from y = 0); Prince-Dormand's amplitude error near y = 0 is
  *    positive (below 1e-7) and its limit the end of the decaying stretch after it, where
- *    |R(iy)| <= 1 + 1e-12 all the way and exceeds it just beyond. */
+ *    |R(iy)| <= 1 + 1e-12 all the way and exceeds it just beyond.  The limits erktable.c
+ *    keeps (bp_erk_pair_limit) equal the scan's bit for bit. */
 #include <math.h>
 #include <stdio.h>
 
@@ -187,7 +188,13 @@ static void test_beta(void)
             continue;
         }
         const char *name = bp_erk_table_name(v[k].order, v[k].pair);
-        double beta = bp_erk_beta(B), grow = first_growth(B);
+        double beta = bp_erk_beta(B), grow = first_growth(B), kept = 0.0;
+        int stages = 0;
+        char what_kept[160];
+        snprintf(what_kept, sizeof what_kept, "%s: bp_erk_pair_limit is the scan's beta bit "
+                 "for bit and the table's stages", name);
+        CHECK(what_kept, bp_erk_pair_limit(v[k].order, v[k].pair, &kept, &stages) == 0 &&
+                             kept == beta && stages == B->stages);
         printf("     %-22s beta %.3f, first growth at %.3f\n", name, beta, grow);
         char what[160];
         if (v[k].pair == BP_ERK8_FEHLBERG || v[k].order != 8) {

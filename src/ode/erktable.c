@@ -159,10 +159,13 @@ double bp_erk_amplification(ARKodeButcherTable B, double y)
     return cabs(1.0 + z * sum);
 }
 
+/* the scan's step in y */
+#define BETA_SCAN_DY 1e-3
+
 double bp_erk_beta(ARKodeButcherTable B)
 {
     /* 1e-12: beyond the round-off of |R| near 1; 20: above every pair's limit */
-    const double tol = 1e-12, dy = 1e-3, y_max = 20.0;
+    const double tol = 1e-12, dy = BETA_SCAN_DY, y_max = 20.0;
     double y = 0.0, r = 1.0;
     while (y < y_max && fabs((r = bp_erk_amplification(B, y + dy)) - 1.0) <= tol)
         y += dy;
@@ -178,4 +181,34 @@ double bp_erk_beta(ARKodeButcherTable B)
     while (y < y_max && bp_erk_amplification(B, y + dy) <= 1.0 + tol)
         y += dy;
     return y;
+}
+
+/* Each pair's stages and the number of scan steps bp_erk_beta takes to its beta
+ * (tests/test_erktable.c checks both against the tables and the scan).  The scan costs
+ * 0.1-0.4 ms; every erk or auto run needs the limit (the step's cap and the method
+ * estimate), a sweep point once more per run. */
+static const struct {
+    int order;
+    bp_erk_pair8 pair8;
+    int stages, beta_steps;
+} pair_limits[] = {
+    {8, BP_ERK8_PRINCE_DORMAND, 13, 3702},
+    {8, BP_ERK8_FEHLBERG, 13, 2365},
+    {6, BP_ERK8_PRINCE_DORMAND, 8, 1306},
+    {4, BP_ERK8_PRINCE_DORMAND, 5, 2828},
+};
+
+int bp_erk_pair_limit(int order, bp_erk_pair8 pair8, double *beta, int *stages)
+{
+    for (size_t k = 0; k < sizeof pair_limits / sizeof pair_limits[0]; ++k)
+        if (pair_limits[k].order == order && (order != 8 || pair_limits[k].pair8 == pair8)) {
+            /* the scan's own sum of its steps, so that beta is bp_erk_beta's bit for bit */
+            double y = 0.0;
+            for (int i = 0; i < pair_limits[k].beta_steps; ++i)
+                y += BETA_SCAN_DY;
+            *beta = y;
+            *stages = pair_limits[k].stages;
+            return 0;
+        }
+    return -1;
 }

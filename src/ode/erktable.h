@@ -31,4 +31,9 @@ double bp_erk_amplification(ARKodeButcherTable B, double y);
  * controls, so the scan starts where |R(iy)| first falls below 1. */
 double bp_erk_beta(ARKodeButcherTable B);
 
+/* The stability limit bp_erk_beta gives for the order-`order` pair (at 8 the pair pair8)
+ * and its stage count, without building the table or scanning (erktable.c keeps them;
+ * the tests check them against the scan).  Returns 0, or -1 for an unknown order or pair. */
+int bp_erk_pair_limit(int order, bp_erk_pair8 pair8, double *beta, int *stages);
+
 #endif

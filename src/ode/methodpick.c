@@ -2,6 +2,8 @@
  * The rule and its measured constants are in bp_method_estimate_run; docs/solvers.md. */
 #include "ode/methodpick.h"
 
+#include "ode/erktable.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -220,7 +222,7 @@ static int erk_estimate(const bp_method_inputs *in, int order, bp_method_estimat
 {
     int stages = 0;
     double beta = 0.0;
-    if (bp_solver_erk_stability(order, in->erk_pair8, &beta, &stages))
+    if (bp_erk_pair_limit(order, in->erk_pair8, &beta, &stages))
         return -1;
     int row = order == 4 ? 0 : order == 6 ? 1 : in->erk_pair8 == BP_ERK8_FEHLBERG ? 2 : 3;
     double g = order / (order + 1.0);

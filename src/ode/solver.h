@@ -88,11 +88,6 @@ void bp_solver_free(bp_solver *s);
 /* 1 when the solver's dense output is of lower order than its steps, so a driver that
  * wants full accuracy at its output times must stop there (ERK); 0 for CVODE. */
 int bp_solver_lands_on_outputs(const bp_solver *s);
-/* The order-`order` ERK pair (4, 6, 8; at 8 the pair pair8): its stage count and its
- * stability limit on the imaginary axis, beta = the largest h w for which the undamped
- * oscillation y' = i w y does not grow (bp_erk_beta, erktable.h).  Returns 0 or -1 (no
- * such order or pair). */
-int bp_solver_erk_stability(int order, bp_erk_pair8 pair8, double *beta, int *stages);
 /* "cvode" or "erk". */
 const char *bp_solver_type_name(const bp_solver *s);
 

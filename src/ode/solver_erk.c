@@ -122,7 +122,12 @@ static int set_table(erk_solver *s, const bp_solver_opts *o, char *err, size_t e
     }
     s->order = o->erk_order;
     s->pair8 = o->erk_pair8;
-    s->h_stab_s = o->omega_max_rad_s > 0.0 ? bp_erk_beta(B) / o->omega_max_rad_s : INFINITY;
+    double beta = 0.0;
+    int stages = 0;
+    s->h_stab_s = o->omega_max_rad_s > 0.0 &&
+                          bp_erk_pair_limit(o->erk_order, o->erk_pair8, &beta, &stages) == 0
+                      ? beta / o->omega_max_rad_s
+                      : INFINITY;
     int rc = check_flag(ERKStepSetTable(s->ark, B), "ERKStepSetTable", err, errlen);
     ARKodeButcherTable_Free(B);
     return rc;
@@ -365,13 +370,3 @@ const bp_step_type bp_step_erk = {
     .destroy = erk_free,
 };
 
-int bp_solver_erk_stability(int order, bp_erk_pair8 pair8, double *beta, int *stages)
-{
-    ARKodeButcherTable B = NULL;
-    if (bp_erk_table_create(order, pair8, &B))
-        return -1;
-    *beta = bp_erk_beta(B);
-    *stages = B->stages;
-    ARKodeButcherTable_Free(B);
-    return 0;
-}
