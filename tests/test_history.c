@@ -811,7 +811,7 @@ static void test_tolerance_study(void)
     const double C = 50.0;
     bp_method methods[3] = {BP_METHOD_BDF, BP_METHOD_ADAMS, BP_METHOD_ERK};
     for (int mi = 0; mi < 3; ++mi) {
-        double prev = INFINITY, worst = 0.0, worst_abs = 0.0;
+        double prev = INFINITY, worst = 0.0;
         int mono = 1, worst_erk_ok = 1;
         for (int ri = 0; ri <= 6; ++ri) {
             run_opts ro = {.method = methods[mi], .rtol = pow(10.0, -4 - ri), .t_end = 10.0};
@@ -832,7 +832,6 @@ static void test_tolerance_study(void)
                    1e3 * r.wall_s);
             mono &= e < prev;
             worst_erk_ok &= e <= 1e-3 * rtol + 2e-12;
-            worst_abs = fmax(worst_abs, e);
             worst = fmax(worst, fmax(e, c.zerr) / rtol);
             prev = e;
             bp_history_free(c.h);

@@ -426,11 +426,8 @@ static void add_unused_motion_keys(const bp_case *c, bp_run_result *r)
  * method it runs does not read: the closed form (solver.method = exact, docs/solvers.md)
  * takes no tolerance, error norm, linear solver or Runge-Kutta pair; the order of the
  * pair and the order-8 pair mean nothing to bdf and adams, the order-8 pair nothing to
- * erk at order 4 or 6; adams (fixed-point iteration) and erk solve no
- * Newton system.  base.record_pad_s only sets the end of a run that does not give
- * solver.t_end_s.  solver.rtol and solver.atol under exact are not reported yet: the
- * shipped cases/stiffness-sweep.ini gives them for its documented
- * --set solver.method=bdf alternative, and its summary must not change. */
+ * erk at order 4 or 6; adams (fixed-point iteration) and erk solve no Newton system.
+ * base.record_pad_s only sets the end of a run that does not give solver.t_end_s. */
 static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
 {
     int exact = c->method == BP_METHOD_EXACT;
@@ -452,7 +449,8 @@ static void add_unused_solver_keys(const bp_case *c, bp_run_result *r)
                  bp_method_name(c->method), buf);
         add_warning(r, w);
     }
-    if (c->method == BP_METHOD_ERK && c->erk_order != 8 && bp_case_given(c, "solver", "erk_pair8")) {
+    if (c->method == BP_METHOD_ERK && c->erk_order != 8 &&
+        bp_case_given(c, "solver", "erk_pair8")) {
         char w[sizeof r->warnings[0]];
         snprintf(w, sizeof w, "solver.erk_order = %d: solver.erk_pair8 (the order-8 pair) not "
                  "used", c->erk_order);
